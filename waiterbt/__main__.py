@@ -1,0 +1,3 @@
+from waiterbt.cli import main
+
+raise SystemExit(main())

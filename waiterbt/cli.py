@@ -1,0 +1,68 @@
+"""The ``waiterbt`` command line: one sub-command per module in ``waiterbt/commands/``.
+
+Errors are caught here, once: a :class:`~waiterbt.errors.WaiterbtError` becomes one line per
+problem on stderr and its exit code (SPEC section 5), never a traceback.
+"""
+
+from __future__ import annotations
+
+import argparse
+import importlib
+import sys
+from collections.abc import Sequence
+
+from waiterbt import __version__
+from waiterbt.errors import InvalidFile, WaiterbtError
+
+#: sub-command -> (module in waiterbt.commands, one-line help)
+COMMANDS = {
+    "run": ("run", "run a mission on the simulator or the robot"),
+    "validate": ("validate", "check mission files and report every problem"),
+    "show": ("show", "draw a mission's behaviour tree"),
+    "nodes": ("nodes", "list every node type and its parameters"),
+    "plot": ("plot", "plot a trace: velocity, IR and the path (needs the 'plot' extra)"),
+    "probe": ("probe", "bring-up: read the IR array or ping the wheel servos"),
+    "tune": ("tune", "find the fastest spill-safe acceleration and jerk for a mission"),
+    "sweep": ("sweep", "run a mission over many seeds and worlds and gate on safety"),
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="waiterbt",
+        description="Behaviour trees in YAML for an omnidirectional waiter robot.",
+    )
+    parser.add_argument("--version", action="version", version=f"waiterbt {__version__}")
+    sub = parser.add_subparsers(dest="command", metavar="COMMAND")
+    for name, (module, help_text) in COMMANDS.items():
+        mod = importlib.import_module(f"waiterbt.commands.{module}")
+        p = sub.add_parser(name, help=help_text, description=mod.__doc__)
+        mod.add_arguments(p)
+        p.set_defaults(_run=mod.run)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    if not getattr(args, "_run", None):
+        parser.print_help()
+        return 2
+    try:
+        return int(args._run(args) or 0)
+    except InvalidFile as exc:
+        for diag in exc.diagnostics:
+            print(diag, file=sys.stderr)
+        return exc.exit_code
+    except WaiterbtError as exc:
+        print(f"waiterbt {args.command}: error: {exc}", file=sys.stderr)
+        return exc.exit_code
+    except KeyboardInterrupt:
+        print(f"waiterbt {args.command}: interrupted", file=sys.stderr)
+        return 130
+    except BrokenPipeError:
+        return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

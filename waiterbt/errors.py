@@ -1,0 +1,111 @@
+"""One error type per layer, caught once at the CLI and turned into one line and an exit code.
+
+- :class:`InvalidFile` -- a mission, world or robot file is wrong (exit 2); it carries every
+  problem found as a :class:`Diagnostic` with file, line and column.
+- :class:`UsageError` -- the command line is wrong (exit 2).
+- :class:`DriverError` -- a device or port failed (exit 3); it names the device and the port.
+- :class:`MissionFailed` -- the mission's tree ended in FAILURE (exit 1).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+
+@dataclass(frozen=True)
+class Mark:
+    """A place in a file; ``line`` and ``col`` are 1-based, as editors show them."""
+
+    file: str
+    line: int = 1
+    col: int = 1
+
+    def __str__(self) -> str:
+        return f"{self.file}:{self.line}:{self.col}"
+
+
+@dataclass(frozen=True)
+class Diagnostic:
+    """One problem in one file, printed as ``FILE:LINE:COL: error: WHAT``."""
+
+    mark: Mark
+    message: str
+    severity: str = "error"
+    hint: str | None = None
+
+    def __str__(self) -> str:
+        text = f"{self.mark}: {self.severity}: {self.message}"
+        if self.hint:
+            text += f"; {self.hint}"
+        return text
+
+
+class WaiterbtError(Exception):
+    """Base of every error the CLI turns into an exit code instead of a traceback."""
+
+    exit_code = 1
+
+
+class UsageError(WaiterbtError):
+    """Bad command-line usage: a missing file, a malformed option value."""
+
+    exit_code = 2
+
+
+class InvalidFile(WaiterbtError):
+    """A mission, world or robot file has one or more errors."""
+
+    exit_code = 2
+
+    def __init__(self, diagnostics: list[Diagnostic]):
+        self.diagnostics = list(diagnostics)
+        super().__init__("\n".join(str(d) for d in self.diagnostics))
+
+
+class DriverError(WaiterbtError):
+    """A device failed: a bad port, a servo error, a silent sensor."""
+
+    exit_code = 3
+
+    def __init__(self, device: str, port: str | None, message: str):
+        self.device = device
+        self.port = port
+        self.message = message
+        where = f"{device} on {port}" if port else device
+        super().__init__(f"{where}: {message}")
+
+
+class MissionFailed(WaiterbtError):
+    """The mission's tree ended in FAILURE."""
+
+    exit_code = 1
+
+
+@dataclass
+class Diagnostics:
+    """Collects every problem in a file so all of them are reported at once."""
+
+    items: list[Diagnostic] = field(default_factory=list)
+
+    def error(self, mark: Mark, message: str, hint: str | None = None) -> None:
+        self.items.append(Diagnostic(mark, message, "error", hint))
+
+    def warning(self, mark: Mark, message: str, hint: str | None = None) -> None:
+        self.items.append(Diagnostic(mark, message, "warning", hint))
+
+    @property
+    def errors(self) -> list[Diagnostic]:
+        return [d for d in self.items if d.severity == "error"]
+
+    @property
+    def warnings(self) -> list[Diagnostic]:
+        return [d for d in self.items if d.severity == "warning"]
+
+    def raise_if_errors(self) -> None:
+        """Raise :class:`InvalidFile` with every diagnostic (warnings too) if any is an error."""
+        if self.errors:
+            raise InvalidFile(sorted(self.items, key=_order))
+
+
+def _order(d: Diagnostic) -> tuple[str, int, int]:
+    return (d.mark.file, d.mark.line, d.mark.col)

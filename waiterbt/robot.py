@@ -1,0 +1,337 @@
+"""The robot profile: geometry, sensors, wheels, glass and serial ports, from a YAML file.
+
+:data:`DEFAULT` is the built-in profile (the report's robot, "Esther"); ``robots/esther.yaml``
+spells the same values out with comments. A profile file may give any subset of sections and
+keys; everything else keeps its default. Errors are reported with file:line:column.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, fields, replace
+from pathlib import Path
+from typing import Any
+
+from waiterbt.errors import Diagnostics, Mark
+from waiterbt.schema import Param, Reader
+from waiterbt.yamlio import MarkedList, MarkedMap, load_file
+
+#: Bearing of sensor i is 157.5 - 45 i degrees (SPEC section 1).
+DEFAULT_BEARINGS_DEG = tuple(157.5 - 45.0 * i for i in range(8))
+
+#: Direction n (1..8) -> its unit vector (SPEC section 2).
+_S = 1.0 / math.sqrt(2.0)
+DIRECTIONS: dict[int, tuple[float, float]] = {
+    1: (-_S, _S),
+    2: (_S, _S),
+    3: (1.0, 0.0),
+    4: (-1.0, 0.0),
+    5: (_S, -_S),
+    6: (-_S, -_S),
+    7: (0.0, 1.0),
+    8: (0.0, -1.0),
+}
+DIRECTION_NAMES = {
+    1: "X-Y+",
+    2: "X+Y+",
+    3: "X+",
+    4: "X-",
+    5: "X+Y-",
+    6: "X-Y-",
+    7: "Y+",
+    8: "Y-",
+}
+#: The two sensors either side of each heading (22.5 degrees off): waiterbt takes their minimum.
+COVER_SENSORS: dict[int, tuple[int, ...]] = {
+    1: (0, 1),
+    2: (2, 3),
+    3: (3, 4),
+    4: (7, 0),
+    5: (4, 5),
+    6: (6, 7),
+    7: (1, 2),
+    8: (5, 6),
+}
+#: The report's own mapping (Appendix E): one sensor, or the mean of two for 7 and 8.
+REPORT_SENSORS: dict[int, tuple[int, ...]] = {
+    1: (1,),
+    2: (2,),
+    3: (3,),
+    4: (0,),
+    5: (5,),
+    6: (6,),
+    7: (1, 2),
+    8: (5, 6),
+}
+
+
+@dataclass(frozen=True)
+class IRConfig:
+    port: str = "/dev/ttyACM0"
+    baud: int = 115200
+    bearings_deg: tuple[float, ...] = DEFAULT_BEARINGS_DEG
+    fov_deg: float = 17.0
+    min_range_m: float = 0.05
+    max_range_m: float = 1.2
+    noise_sigma_m: float = 0.01
+    dropout_prob: float = 0.002
+    max_age_s: float = 0.2
+    cover: dict[int, tuple[int, ...]] = field(default_factory=lambda: dict(COVER_SENSORS))
+
+
+@dataclass(frozen=True)
+class WheelConfig:
+    port: str = "/dev/ttyUSB0"
+    baud: int = 57600
+    ids: tuple[int, int, int] = (1, 2, 3)
+    angles_deg: tuple[float, float, float] = (0.0, 120.0, 240.0)
+    radius_m: float = 0.1  # not given by the report: measure it
+    base_m: float = 0.2  # wheel distance from the centre: measure it
+    max_speed_rad_s: float = 45.0 * 2 * math.pi / 60.0  # MX-106 no-load at 12 V
+    signs: tuple[int, int, int] = (1, 1, 1)
+    watchdog_s: float = 0.1
+
+    @property
+    def angles_rad(self) -> tuple[float, ...]:
+        return tuple(math.radians(a) for a in self.angles_deg)
+
+
+@dataclass(frozen=True)
+class GlassConfig:
+    radius_m: float = 0.035
+    fill_m: float = 0.08
+    freeboard_m: float = 0.01
+    damping: float = 0.01
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    motor_lag_s: float = 0.1
+    odometry_slip: float = 0.0  # relative sigma of wheel-speed noise seen by odometry
+
+
+@dataclass(frozen=True)
+class RobotProfile:
+    name: str = "esther"
+    radius_m: float = 0.25
+    max_speed: float = 0.5  # m/s
+    ir: IRConfig = field(default_factory=IRConfig)
+    wheels: WheelConfig = field(default_factory=WheelConfig)
+    glass: GlassConfig = field(default_factory=GlassConfig)
+    sim: SimConfig = field(default_factory=SimConfig)
+    source: str = "<built-in>"
+
+
+DEFAULT = RobotProfile()
+
+_TOP = [
+    Param("robot", "str", default="esther", doc="profile name"),
+    Param("radius", "float", "m", 0.25, "radius of the base disc", min=0.05, max=2.0),
+    Param("max_speed", "float", "m/s", 0.5, "hardware speed limit", min=0.0, exclusive_min=True),
+]
+_IR = [
+    Param("port", "str", default="/dev/ttyACM0", doc="Multiflex serial port or pyserial URL"),
+    Param("baud", "int", default=115200, min=1200),
+    Param("bearings", "list", "deg", DEFAULT_BEARINGS_DEG, "bearing of each of the 8 sensors"),
+    Param("fov", "float", "deg", 17.0, "field of view of one sensor", min=1.0, max=90.0),
+    Param("min_range", "float", "m", 0.05, "closer than this reads -inf", min=0.0),
+    Param("max_range", "float", "m", 1.2, "farther than this reads +inf", min=0.1, max=20.0),
+    Param("noise_sigma", "float", "m", 0.01, "Gaussian range noise (simulator)", min=0.0),
+    Param(
+        "dropout", "float", None, 0.002, "chance a reading is lost (simulator)", min=0.0, max=1.0
+    ),
+    Param("max_age", "float", "s", 0.2, "a frame older than this stops the robot", min=0.01),
+    Param("cover", "list", None, None, "sensors covering each direction 1..8 (8 lists)"),
+]
+_WHEELS = [
+    Param("port", "str", default="/dev/ttyUSB0", doc="Dynamixel bus serial port"),
+    Param("baud", "int", default=57600, min=9600),
+    Param("ids", "list", None, (1, 2, 3), "servo IDs of wheels 0, 1, 2"),
+    Param("angles", "list", "deg", (0.0, 120.0, 240.0), "angle of each wheel"),
+    Param("radius", "float", "m", 0.1, "wheel radius", min=0.0, exclusive_min=True),
+    Param("base", "float", "m", 0.2, "wheel distance from the centre", min=0.0, exclusive_min=True),
+    Param(
+        "max_speed",
+        "float",
+        "rad/s",
+        45.0 * 2 * math.pi / 60.0,
+        "wheel speed limit",
+        min=0.0,
+        exclusive_min=True,
+    ),
+    Param("signs", "list", None, (1, 1, 1), "+1 or -1 per wheel (calibration)"),
+    Param("watchdog", "float", "s", 0.1, "servo bus watchdog (0 disables)", min=0.0, max=2.54),
+]
+_GLASS = [
+    Param("radius", "float", "m", 0.035, "inner radius", min=0.005, max=0.2),
+    Param("fill", "float", "m", 0.08, "liquid height", min=0.005, max=0.5),
+    Param(
+        "freeboard", "float", "m", 0.01, "rim height above the liquid", min=0.0, exclusive_min=True
+    ),
+    Param(
+        "damping", "float", None, 0.01, "damping ratio of the first slosh mode", min=0.0, max=1.0
+    ),
+]
+_SIM = [
+    Param("motor_lag", "float", "s", 0.1, "first-order motor time constant", min=0.0),
+    Param(
+        "odometry_slip",
+        "float",
+        None,
+        0.0,
+        "relative wheel-speed noise in odometry",
+        min=0.0,
+        max=1.0,
+    ),
+]
+_SECTIONS = {"ir": _IR, "wheels": _WHEELS, "glass": _GLASS, "sim": _SIM}
+
+
+def load_robot(path: str | Path | None) -> RobotProfile:
+    """Load a robot profile, or the built-in default when ``path`` is None."""
+    if path is None:
+        return DEFAULT
+    doc = load_file(path)
+    diags = Diagnostics()
+    profile = parse_robot(doc, str(path), diags)
+    diags.raise_if_errors()
+    assert profile is not None
+    return profile
+
+
+def parse_robot(doc: Any, name: str, diags: Diagnostics) -> RobotProfile | None:
+    """Check a loaded profile document; problems go to ``diags``."""
+    reader = Reader(diags)
+    top_mark = getattr(doc, "mark", Mark(name))
+    top = reader.params(doc, _TOP, top_mark, "the robot profile", extra_keys=_SECTIONS)
+    if not isinstance(doc, dict):
+        return None
+    values: dict[str, dict[str, Any]] = {}
+    for section, params in _SECTIONS.items():
+        sub = doc.get(section)
+        mark = doc.value_mark(section) if isinstance(doc, MarkedMap) else top_mark
+        values[section] = reader.params(sub, params, mark, f"section '{section}'") or {}
+    if reader.problems:
+        return None
+    ir = values["ir"]
+    wheels = values["wheels"]
+    bearings = _numbers(reader, doc.get("ir", {}).get("bearings"), ir, "bearings", 8, "deg")
+    angles = _numbers(reader, doc.get("wheels", {}).get("angles"), wheels, "angles", 3, "deg")
+    ids = _numbers(reader, doc.get("wheels", {}).get("ids"), wheels, "ids", 3, None, integer=True)
+    signs = _numbers(
+        reader, doc.get("wheels", {}).get("signs"), wheels, "signs", 3, None, integer=True
+    )
+    if signs is not None and any(s not in (1, -1) for s in signs):
+        reader.error(_mark_in(doc, "wheels", "signs", top_mark), "'signs' must each be 1 or -1")
+    if ids is not None and (len(set(ids)) != 3 or any(not 0 <= i <= 252 for i in ids)):
+        reader.error(
+            _mark_in(doc, "wheels", "ids", top_mark), "'ids' must be three different IDs 0..252"
+        )
+    cover = _cover(reader, doc.get("ir", {}).get("cover"), _mark_in(doc, "ir", "cover", top_mark))
+    if ir.get("min_range", 0) >= ir.get("max_range", 1):
+        reader.error(
+            _mark_in(doc, "ir", "min_range", top_mark), "'min_range' must be below 'max_range'"
+        )
+    if reader.problems or top is None:
+        return None
+    return RobotProfile(
+        name=top["robot"],
+        radius_m=top["radius"],
+        max_speed=top["max_speed"],
+        ir=IRConfig(
+            port=ir["port"],
+            baud=ir["baud"],
+            bearings_deg=tuple(bearings),
+            fov_deg=ir["fov"],
+            min_range_m=ir["min_range"],
+            max_range_m=ir["max_range"],
+            noise_sigma_m=ir["noise_sigma"],
+            dropout_prob=ir["dropout"],
+            max_age_s=ir["max_age"],
+            cover=cover,
+        ),
+        wheels=WheelConfig(
+            port=wheels["port"],
+            baud=wheels["baud"],
+            ids=tuple(ids),
+            angles_deg=tuple(angles),
+            radius_m=wheels["radius"],
+            base_m=wheels["base"],
+            max_speed_rad_s=wheels["max_speed"],
+            signs=tuple(signs),
+            watchdog_s=wheels["watchdog"],
+        ),
+        glass=GlassConfig(**{_GLASS_FIELDS[k]: v for k, v in values["glass"].items()}),
+        sim=SimConfig(**{_SIM_FIELDS[k]: v for k, v in values["sim"].items()}),
+        source=name,
+    )
+
+
+_GLASS_FIELDS = {
+    "radius": "radius_m",
+    "fill": "fill_m",
+    "freeboard": "freeboard_m",
+    "damping": "damping",
+}
+_SIM_FIELDS = {"motor_lag": "motor_lag_s", "odometry_slip": "odometry_slip"}
+
+
+def _mark_in(doc: Any, section: str, key: str, default: Mark) -> Mark:
+    sub = doc.get(section) if isinstance(doc, dict) else None
+    if isinstance(sub, MarkedMap):
+        return sub.value_mark(key)
+    return default
+
+
+def _numbers(
+    reader: Reader,
+    raw: Any,
+    checked: dict[str, Any],
+    key: str,
+    count: int,
+    unit: str | None,
+    integer: bool = False,
+) -> list | None:
+    """A list of exactly ``count`` numbers (a default tuple passes through unchanged)."""
+    value = checked.get(key)
+    if raw is None:
+        return list(value)
+    mark = getattr(raw, "mark", Mark("?"))
+    if len(value) != count:
+        reader.error(mark, f"'{key}' must list exactly {count} values, got {len(value)}")
+        return None
+    item = Param(key, "int" if integer else "float", unit)
+    marks = raw.item_marks if isinstance(raw, MarkedList) else [mark] * count
+    out = [reader.value(v, item, m, f"'{key}[{i}]'") for i, (v, m) in enumerate(zip(raw, marks))]
+    if None in out:
+        return None
+    return out
+
+
+def _cover(reader: Reader, raw: Any, mark: Mark) -> dict[int, tuple[int, ...]]:
+    if raw is None:
+        return dict(COVER_SENSORS)
+    if len(raw) != 8:
+        reader.error(mark, f"'cover' must list 8 sensor lists (directions 1..8), got {len(raw)}")
+        return dict(COVER_SENSORS)
+    out: dict[int, tuple[int, ...]] = {}
+    marks = raw.item_marks if isinstance(raw, MarkedList) else [mark] * 8
+    for n, (item, m) in enumerate(zip(raw, marks), start=1):
+        if (
+            not isinstance(item, list)
+            or not item
+            or any(isinstance(s, bool) or not isinstance(s, int) or not 0 <= s <= 7 for s in item)
+        ):
+            reader.error(m, f"'cover[{n - 1}]' must be a non-empty list of sensor numbers 0..7")
+            continue
+        out[n] = tuple(item)
+    return out
+
+
+def with_glass(profile: RobotProfile, **changes: float) -> RobotProfile:
+    """A copy of ``profile`` with some glass fields changed (``radius_m=0.04``)."""
+    return replace(profile, glass=replace(profile.glass, **changes))
+
+
+def field_names(cls: type) -> list[str]:
+    return [f.name for f in fields(cls)]
