@@ -1,15 +1,119 @@
-"""waiterbt run (not available yet: issue 5)."""
+"""Run a mission on the simulator (default) or the real robot, with a trace and a summary.
+
+Exit codes: 0 the run completed (the tree succeeded or the duration ran out), 1 the tree ended
+in FAILURE, 2 a bad mission/world/robot file or option, 3 a driver or hardware fault (the robot
+is commanded to zero first), 130 interrupted by Ctrl-C (the robot is brought to a stop and the
+trace is closed first).
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
+import sys
+import time
+from typing import Any
 
-from waiterbt.errors import UsageError
+from waiterbt.drivers.base import DRIVERS
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("args", nargs="*", help=argparse.SUPPRESS)
+    parser.add_argument("mission", metavar="MISSION.yaml", help="the mission file")
+    parser.add_argument("--seed", type=int, help="random seed (default: the mission's seed)")
+    parser.add_argument("--duration", type=float, metavar="S", help="stop after S seconds")
+    parser.add_argument("--world", metavar="FILE", help="world file (default: the mission's)")
+    parser.add_argument("--driver", choices=sorted(DRIVERS), default="sim")
+    parser.add_argument("--robot", metavar="FILE", help="robot profile (default: the mission's)")
+    parser.add_argument(
+        "--realtime", action="store_true", help="tick on the wall clock (always with hardware)"
+    )
+    parser.add_argument("--trace", metavar="FILE.csv", help="write one CSV row per tick")
+    parser.add_argument("--summary", metavar="FILE.json", help="write the summary as JSON")
+    parser.add_argument("--plot", metavar="FILE.png", help="plot the run (needs 'plot' extra)")
+    parser.add_argument("--quiet", action="store_true", help="no progress, no summary text")
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UsageError("'waiterbt run' is not implemented yet (issue 5)")
+    from waiterbt.missions import load_mission
+    from waiterbt.runner import RunOptions, run_mission
+
+    mission = load_mission(args.mission)
+    trace = args.trace
+    if args.plot and not trace:
+        trace = args.plot.rsplit(".", 1)[0] + ".trace.csv"
+    options = RunOptions(
+        seed=args.seed,
+        duration_s=args.duration,
+        world=args.world,
+        driver=args.driver,
+        robot=args.robot,
+        realtime=args.realtime or args.driver != "sim",
+        trace=trace,
+        summary=args.summary,
+        progress=None if args.quiet else _Progress(),
+    )
+    result = run_mission(mission, options)
+    if not args.quiet:
+        print("\r\033[K" if sys.stderr.isatty() else "", end="", file=sys.stderr)
+        print(human_summary(result.summary))
+    if args.plot:
+        from waiterbt.plot import plot_trace
+        from waiterbt.sim.world import load_world
+
+        world_path = args.world or mission.world_path
+        plot_trace(trace, args.plot, load_world(world_path) if world_path else None)
+        if not args.quiet:
+            print(f"plot: {args.plot}")
+    return result.exit_code
+
+
+def human_summary(s: dict[str, Any]) -> str:
+    """A few lines for a person; the JSON summary has everything."""
+    lines = [
+        f"{s['mission']}: {s['status']} after {s['sim_time_s']:.1f} s "
+        f"({s['ticks']} ticks, {s['wall_time_s']:.2f} s wall, driver {s['driver']}, seed {s['seed']})",
+        f"  distance {s['distance_m']:.2f} m, peak speed {s['peak_speed']:.3f} m/s, "
+        f"peak accel {s['peak_accel']:.3f} m/s², peak jerk {s['peak_jerk']:.3f} m/s³",
+        f"  e-stops {s['estops']}, docks {s['docks']}, collisions {s['collisions']}, "
+        f"spilled {'YES' if s['spilled'] else 'no'}"
+        + (
+            f", slosh peak {100 * s['slosh_peak_ratio']:.0f} % of freeboard"
+            if s.get("slosh_peak_ratio") is not None
+            else ""
+        ),
+        f"  final pose ({s['final_pose'][0]:.3f}, {s['final_pose'][1]:.3f})"
+        + (
+            f", true ({s['true_final_pose'][0]:.3f}, {s['true_final_pose'][1]:.3f})"
+            if "true_final_pose" in s
+            else ""
+        ),
+    ]
+    return "\n".join(lines)
+
+
+class _Progress:
+    """A progress line on stderr, shown once a run has taken more than a few wall seconds."""
+
+    def __init__(self, after_s: float = 3.0):
+        self.start = time.monotonic()
+        self.after_s = after_s
+        self.tty = sys.stderr.isatty()
+        self.last = 0.0
+
+    def __call__(self, summary: dict[str, Any]) -> None:
+        now = time.monotonic()
+        if now - self.start < self.after_s or now - self.last < (0.5 if self.tty else 10.0):
+            return
+        self.last = now
+        text = (
+            f"{summary['mission']}: t={summary['sim_time_s']:.0f} s, e-stops {summary['estops']}, "
+            f"docks {summary['docks']}, collisions {summary['collisions']}"
+        )
+        if self.tty:
+            print("\r\033[K" + text, end="", file=sys.stderr, flush=True)
+        else:
+            print(text, file=sys.stderr, flush=True)
+
+
+def dump(summary: dict[str, Any]) -> str:
+    return json.dumps(summary, indent=2)

@@ -1,0 +1,127 @@
+"""The mission context: everything a node may use, handed to every node in ``setup``.
+
+One context per run, so two runs in one process share nothing (STYLE.md: no module-level
+state). The runner owns it and, each tick, stores the observation and the mission clock
+in it before ticking the tree; nodes read the observation, set intents on the shared motion
+engine, count e-stops and docks, and emit trace events. The blackboard keys of a run live
+under its own namespace (:attr:`MissionContext.namespace`), removed when the run ends.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+import random
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import py_trees
+
+from waiterbt.drivers.base import Observation
+from waiterbt.motion import MotionEngine, MotionState
+from waiterbt.robot import DIRECTIONS, REPORT_SENSORS, RobotProfile
+
+_RUN_IDS = itertools.count(1)  # only hands out unique namespace names
+
+
+@dataclass
+class MissionContext:
+    """Shared, per-run state for the nodes of one mission run."""
+
+    robot: RobotProfile
+    engine: MotionEngine
+    dt_s: float
+    seed: int
+    goals: Sequence[tuple[float, float]] = ()
+    now_s: float = 0.0
+    obs: Observation | None = None
+    motion: MotionState = field(default_factory=lambda: MotionState((0.0, 0.0), (0.0, 0.0), (0.0, 0.0)))
+    estops: int = 0
+    docks: int = 0
+    events: list[str] = field(default_factory=list)
+    rng: random.Random = field(init=False)
+    namespace: str = field(init=False)
+
+    def __post_init__(self) -> None:
+        self.rng = random.Random(self.seed)
+        self.namespace = f"/waiterbt/run{next(_RUN_IDS)}"
+
+    # --- clock -----------------------------------------------------------------------------
+    def now(self) -> float:
+        """The mission clock in seconds (simulated or wall, as the runner drives it)."""
+        return self.now_s
+
+    # --- events and counters ---------------------------------------------------------------
+    def emit(self, event: str) -> None:
+        """Record an event (``estop``, ``dock``, ``direction 3`` ...) in this tick's trace row."""
+        self.events.append(event)
+
+    # --- blackboard ------------------------------------------------------------------------
+    def blackboard(self, name: str) -> py_trees.blackboard.Client:
+        """A blackboard client in this run's namespace (keys never collide across runs)."""
+        return py_trees.blackboard.Client(name=name, namespace=self.namespace)
+
+    def clear_blackboard(self) -> None:
+        """Remove every key of this run from py_trees' (process-wide) blackboard storage."""
+        prefix = self.namespace + "/"
+        for key in [k for k in py_trees.blackboard.Blackboard.storage if k.startswith(prefix)]:
+            py_trees.blackboard.Blackboard.unset(key)
+
+    # --- ranges ----------------------------------------------------------------------------
+    def sensors_for_direction(self, n: int, report: bool = False) -> tuple[int, ...]:
+        """The sensors covering direction ``n`` (1..8): the profile's table, or the report's."""
+        return REPORT_SENSORS[n] if report else self.robot.ir.cover[n]
+
+    def sensors_for_heading(self, vx: float, vy: float) -> tuple[int, ...]:
+        """The two sensors whose bearings are nearest the heading of (vx, vy)."""
+        heading = math.degrees(math.atan2(vy, vx))
+        bearings = self.robot.ir.bearings_deg
+        order = sorted(range(len(bearings)), key=lambda i: _angle_gap(bearings[i], heading))
+        return tuple(order[:2])
+
+    def range_ahead(self, sensors: Sequence[int], report_mean: bool = False) -> float:
+        """The range seen by ``sensors`` now (m): their minimum, or the mean (report style).
+
+        ``+inf`` is nothing seen; ``-inf`` (too close to measure) counts as 0 m; NaN readings
+        are "no data" and are skipped; if every sensor has no data the result is NaN, which
+        callers must never treat as free.
+        """
+        if self.obs is None:
+            return math.nan
+        values = [_usable(self.obs.ranges[i]) for i in sensors]
+        values = [v for v in values if not math.isnan(v)]
+        if not values:
+            return math.nan
+        if report_mean:
+            return sum(values) / len(values)
+        return min(values)
+
+    def range_for_direction(self, n: int, report: bool = False) -> float:
+        sensors = self.sensors_for_direction(n, report)
+        return self.range_ahead(sensors, report_mean=report and len(sensors) > 1)
+
+    @staticmethod
+    def unit_vector(n: int) -> tuple[float, float]:
+        return DIRECTIONS[n]
+
+    def pose(self) -> tuple[float, float]:
+        """Odometry position (m)."""
+        return self.obs.pose if self.obs else (0.0, 0.0)
+
+    def moving(self, eps: float = 1e-6) -> bool:
+        vx, vy = self.motion.velocity
+        return math.hypot(vx, vy) > eps
+
+    def extra(self) -> dict[str, Any]:
+        return {}
+
+
+def _usable(r: float) -> float:
+    if r == -math.inf:
+        return 0.0
+    return r
+
+
+def _angle_gap(a_deg: float, b_deg: float) -> float:
+    return abs((a_deg - b_deg + 180.0) % 360.0 - 180.0)
