@@ -1,0 +1,188 @@
+"""Load a mission file: top-level fields, robot and world files, definitions, tree, checks.
+
+:func:`check_mission` reports every problem (errors and warnings) without raising;
+:func:`load_mission` raises :class:`~waiterbt.errors.InvalidFile` if any is an error.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+from pathlib import Path
+
+from waiterbt.errors import Diagnostic, Diagnostics, InvalidFile, Mark
+from waiterbt.mission.checks import check_tree
+from waiterbt.mission.library import Library
+from waiterbt.mission.model import Mission, SeedProfile
+from waiterbt.mission.syntax import MissionReader, describe
+from waiterbt.mission.tree import TreeParser
+from waiterbt.motion import Limits
+from waiterbt.registry import Registry, default_registry
+from waiterbt.robot import RobotProfile, load_robot
+from waiterbt.schema import Param
+from waiterbt.yamlio import MarkedMap, load_text, read_text
+
+_POSITIVE = {"min": 0.0, "exclusive_min": True}
+
+TOP = (
+    Param("mission", "str", doc="the mission's name"),
+    Param("description", "str", default="", doc="what the mission does"),
+    Param("tick_hz", "float", "Hz", 20.0, "control ticks per second", max=1000.0, **_POSITIVE),
+    Param("duration", "float", "s", None, "stop the run after this mission time", **_POSITIVE),
+    Param(
+        "profile",
+        "choice",
+        default="optimal",
+        choices=("optimal", "seed"),
+        doc="time-optimal S-curve, or the report's incremental one",
+    ),
+    Param(
+        "planar",
+        "choice",
+        default="synchronized",
+        choices=("synchronized", "manhattan"),
+        doc="both axes on one profile, or one axis per step (the report)",
+    ),
+    Param("robot", "str", default=None, doc="robot profile file (default: built-in)"),
+    Param("world", "str", default=None, doc="world file (default: empty, unbounded)"),
+    Param("seed", "int", default=0, min=0, doc="random seed"),
+)
+SECTIONS = ("limits", "seed_profile", "define", "include", "tree")
+LIMITS = (
+    Param("speed", "float", "m/s", 0.1, "top speed of every motion", **_POSITIVE),
+    Param("accel", "float", "m/s^2", 0.1, "top acceleration", **_POSITIVE),
+    Param("jerk", "float", "m/s^3", 0.1, "top jerk", **_POSITIVE),
+)
+EMERGENCY = (
+    Param("accel", "float", "m/s^2", 1.0, "emergency-stop acceleration", **_POSITIVE),
+    Param("jerk", "float", "m/s^3", 5.0, "emergency-stop jerk", **_POSITIVE),
+)
+SEED_PROFILE = (
+    Param("step", "float", "m/s", 0.001, "velocity increment change per update", **_POSITIVE),
+    Param("accel_period", "float", "s", 0.05, "update period while accelerating", **_POSITIVE),
+    Param("decel_period", "float", "s", 0.5, "update period while decelerating", **_POSITIVE),
+)
+
+
+def load_mission(path: str | Path, registry: Registry | None = None) -> Mission:
+    """Load and check the mission at ``path``; raise :class:`InvalidFile` on any error."""
+    mission, diagnostics = check_mission(path, registry)
+    if mission is None:
+        raise InvalidFile(diagnostics)
+    return mission
+
+
+def check_mission(
+    path: str | Path, registry: Registry | None = None
+) -> tuple[Mission | None, list[Diagnostic]]:
+    """The mission (None if it has errors) and every diagnostic, sorted, without duplicates."""
+    diags = Diagnostics()
+    mission = _Loader(str(path), registry or default_registry(), diags).load()
+    unique = {(str(d.mark), d.severity, d.message): d for d in diags.items}
+    ordered = sorted(unique.values(), key=lambda d: (d.mark.file, d.mark.line, d.mark.col))
+    if any(d.severity == "error" for d in ordered):
+        return None, ordered
+    assert mission is not None
+    return replace(mission, warnings=tuple(ordered)), ordered
+
+
+class _Loader:
+    def __init__(self, file: str, registry: Registry, diags: Diagnostics):
+        self.file = file
+        self.registry = registry
+        self.diags = diags
+        self.reader = MissionReader(diags)
+        self.marks: dict[str, Mark] = {}
+
+    def load(self) -> Mission | None:
+        text = read_text(self.file, self.diags)
+        if text is None:
+            return None
+        doc = load_text(text, self.file, self.diags)
+        if doc is None:
+            return None
+        if not isinstance(doc, MarkedMap):
+            self.diags.error(
+                getattr(doc, "mark", Mark(self.file)),
+                f"a mission file is a mapping (mission:, tree:, ...), not {describe(doc)}",
+            )
+            return None
+        start = Mark(self.file)
+        self.marks = {k: doc.value_mark(k) for k in doc if isinstance(k, str)}
+        top = self.reader.params(doc, TOP, start, "the mission", SECTIONS)
+        limits, emergency = self._limits(doc)
+        seed = self.reader.params(
+            doc.get("seed_profile"), SEED_PROFILE, self._mark("seed_profile"), "'seed_profile'"
+        )
+        if top and "seed_profile" in doc and top["profile"] != "seed":
+            self.diags.warning(
+                doc.key_mark("seed_profile"), "'seed_profile' has no effect without profile: seed"
+            )
+        robot_path = self._file(doc, "robot")
+        world_path = self._file(doc, "world")
+        robot = self._robot(robot_path)
+        library = Library(self.registry, self.diags)
+        library.collect(doc, self.file)
+        library.check_recursion()
+        if "tree" not in doc:
+            self.diags.error(start, "missing 'tree:' (the behaviour tree to run)")
+            return None
+        parser = TreeParser(library, self.diags)
+        tree = parser.parse(doc["tree"], doc.value_mark("tree"))
+        for name, define in library.defines.items():
+            if define.mark.file == self.file and name not in parser.used:
+                self.diags.warning(define.mark, f"subtree '{name}' is defined but never used")
+        if tree is None or top is None or limits is None or emergency is None or seed is None:
+            return None
+        check_tree(tree, limits, emergency, robot, self.marks, self.diags)
+        return Mission(
+            name=top["mission"],
+            source=self.file,
+            description=top["description"],
+            tick_hz=top["tick_hz"],
+            duration_s=top["duration"],
+            limits=limits,
+            emergency=emergency,
+            profile=top["profile"],
+            planar=top["planar"],
+            seed_profile=SeedProfile(seed["step"], seed["accel_period"], seed["decel_period"]),
+            robot_path=robot_path,
+            world_path=world_path,
+            seed=top["seed"],
+            tree=tree,
+            marks=dict(self.marks),
+        )
+
+    def _mark(self, key: str) -> Mark:
+        return self.marks.get(key, Mark(self.file))
+
+    def _limits(self, doc: MarkedMap) -> tuple[Limits | None, Limits | None]:
+        raw = doc.get("limits")
+        mark = self._mark("limits")
+        values = self.reader.params(raw, LIMITS, mark, "'limits'", ("emergency",))
+        em_raw = raw.get("emergency") if isinstance(raw, dict) else None
+        em_mark = raw.value_mark("emergency") if isinstance(raw, MarkedMap) else mark
+        em = self.reader.params(em_raw, EMERGENCY, em_mark, "'limits.emergency'")
+        self.marks["limits.speed"] = raw.value_mark("speed") if isinstance(raw, MarkedMap) else mark
+        self.marks["limits.emergency"] = em_mark
+        if values is None or em is None:
+            return None, None
+        limits = Limits(values["speed"], values["accel"], values["jerk"])
+        return limits, Limits(limits.speed, em["accel"], em["jerk"])
+
+    def _file(self, doc: MarkedMap, key: str) -> Path | None:
+        value = doc.get(key)
+        if not isinstance(value, str):
+            return None  # absent, or already reported as ill-typed
+        path = Path(self.file).parent / value
+        if not path.is_file():
+            what = "is a directory" if path.is_dir() else "not found"
+            self.diags.error(doc.value_mark(key), f"{key} file '{value}' {what} ({path})")
+            return None
+        return path
+
+    def _robot(self, path: Path | None) -> RobotProfile | None:
+        try:
+            return load_robot(path)
+        except InvalidFile as exc:
+            self.diags.items.extend(exc.diagnostics)
+            return None

@@ -1,0 +1,82 @@
+"""The validated form of a mission: :class:`Mission` and its tree of :class:`NodeSpec`."""
+
+from __future__ import annotations
+
+from collections.abc import Iterator, Mapping
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from waiterbt.errors import Diagnostic, Mark
+from waiterbt.motion import Limits
+from waiterbt.registry import NodeType, ParamMarks
+
+
+@dataclass(frozen=True)
+class NodeSpec:
+    """One checked node of a mission tree, before any py_trees object exists.
+
+    ``params`` are in SI units with defaults filled in; ``path`` is the node's position
+    (``tree.0.1``: second child of the first child of the root); ``via`` names the defined
+    subtrees this node was expanded from, outermost first.
+    """
+
+    node_type: NodeType
+    name: str
+    params: Mapping[str, Any]
+    children: tuple[NodeSpec, ...]
+    mark: Mark
+    path: str
+    marks: ParamMarks
+    via: tuple[str, ...] = ()
+
+    @property
+    def type(self) -> str:
+        return self.node_type.name
+
+    def walk(self) -> Iterator[NodeSpec]:
+        """This node and every node below it, depth first, in order."""
+        stack = [self]
+        while stack:
+            node = stack.pop()
+            yield node
+            stack.extend(reversed(node.children))
+
+
+@dataclass(frozen=True)
+class SeedProfile:
+    """The report's incremental S-curve (``profile: seed``, MOTION.md section 2)."""
+
+    step: float = 0.001  # m/s added to the velocity increment per update
+    accel_period_s: float = 0.05
+    decel_period_s: float = 0.5
+
+
+@dataclass(frozen=True)
+class Mission:
+    """A mission file with every top-level field resolved and its tree checked."""
+
+    name: str
+    source: str  # the mission file, as given
+    description: str
+    tick_hz: float
+    duration_s: float | None
+    limits: Limits
+    emergency: Limits  # speed = limits.speed; accel m/s², jerk m/s³ of the emergency stop
+    profile: str  # "optimal" | "seed"
+    planar: str  # "synchronized" | "manhattan"
+    seed_profile: SeedProfile
+    robot_path: Path | None  # resolved against the mission file's folder; None: built-in
+    world_path: Path | None  # resolved likewise; None: empty, unbounded world
+    seed: int
+    tree: NodeSpec
+    marks: Mapping[str, Mark] = field(default_factory=dict)  # top-level key -> value mark
+    warnings: tuple[Diagnostic, ...] = ()
+
+    @property
+    def tick_s(self) -> float:
+        return 1.0 / self.tick_hz
+
+    def mark(self, key: str) -> Mark:
+        """Where top-level ``key`` was written (the file's start if it was not)."""
+        return self.marks.get(key, Mark(self.source))

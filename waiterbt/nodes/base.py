@@ -1,0 +1,60 @@
+"""The base class of every leaf node: declaration (type, parameters, summary) and life cycle.
+
+A leaf is a py_trees ``Behaviour`` subclass with three class attributes --
+
+- ``TYPE``: the snake_case name missions use (``"cruise"``);
+- ``PARAMS``: a tuple of :class:`~waiterbt.schema.Param` (checked, converted to SI units);
+- ``SUMMARY``: one line for ``waiterbt nodes``; the class docstring is the long doc and says
+  what the node reads, what it commands and when it returns SUCCESS, FAILURE or RUNNING --
+
+and optionally a ``check(params, marks, diags)`` static method for cross-field rules.
+It is constructed as ``cls(name=..., **params)`` and gets everything else from
+``setup(context=...)``: the mission clock, the run's blackboard namespace and (from the
+runner) the motion engine and the latest observation. To add a node type, write a module
+here and list its class in ``LEAVES`` in ``waiterbt/nodes/__init__.py``.
+
+Blackboard rule: attach clients only in ``setup`` and only with
+``namespace=context.namespace`` (:meth:`Leaf.setup` does it: ``self.blackboard``), register
+relative keys, never global ones.
+"""
+
+from __future__ import annotations
+
+from typing import Any, ClassVar
+
+import py_trees
+from py_trees.common import Status
+
+from waiterbt.schema import Param
+from waiterbt.tree_context import TreeContext, context_from
+
+
+class Leaf(py_trees.behaviour.Behaviour):
+    """Base of the leaf nodes (not itself a node type)."""
+
+    TYPE: ClassVar[str] = ""
+    PARAMS: ClassVar[tuple[Param, ...]] = ()
+    SUMMARY: ClassVar[str] = ""
+
+    def __init__(self, name: str):
+        super().__init__(name=name)
+        self.context: TreeContext | None = None
+        self.blackboard: py_trees.blackboard.Client | None = None
+
+    def setup(self, **kwargs: Any) -> None:
+        """Keep the run's context and attach a blackboard client in the run's namespace."""
+        self.context = context_from(kwargs, self.name)
+        self.blackboard = self.attach_blackboard_client(
+            name=self.name, namespace=self.context.namespace
+        )
+
+    def shutdown(self) -> None:
+        if self.blackboard is not None:
+            self.blackboard.unregister(clear=False)
+            self.blackboard = None
+
+    def not_implemented(self) -> Status:
+        """FAILURE with a feedback message: the behaviour is written in issue 5."""
+        self.feedback_message = f"'{self.TYPE}' is not implemented yet (issue 5)"
+        self.logger.warning(self.feedback_message)
+        return Status.FAILURE

@@ -1,0 +1,55 @@
+"""``move``: a rest-to-rest S-curve move by a displacement or to a position."""
+
+from __future__ import annotations
+
+from typing import Any
+
+from py_trees.common import Status
+
+from waiterbt.errors import Diagnostics
+from waiterbt.nodes.accelerate import SPEED
+from waiterbt.nodes.base import Leaf
+from waiterbt.registry import ParamMarks
+from waiterbt.schema import Param
+
+
+class Move(Leaf):
+    """Move by ``[dx, dy]`` or to ``[x, y]`` and stop exactly there (rhombus legs, 3.4).
+
+    Reads: the robot's position at the start (odometry) and the motion engine's state.
+    Commands: a position target (start + ``by``, or ``to`` in the odometry frame), reached
+    with the mission's profile and planar mode at up to ``speed`` (default limits.speed).
+
+    RUNNING while moving; SUCCESS when the engine reports the target reached and the robot
+    at rest; FAILURE never by itself (an enclosing estop_guard or timeout may stop it).
+    """
+
+    TYPE = "move"
+    SUMMARY = "rest-to-rest move by [dx, dy] or to [x, y]"
+    PARAMS = (
+        Param("by", "vec2", "m", None, "displacement [dx, dy] from where the move starts"),
+        Param("to", "vec2", "m", None, "position [x, y] in the odometry frame"),
+        SPEED,
+    )
+
+    @staticmethod
+    def check(params: dict[str, Any], marks: ParamMarks, diags: Diagnostics) -> None:
+        if params["by"] is None and params["to"] is None:
+            diags.error(marks.node, "'move' needs one of 'by' or 'to'", "e.g. move: {by: [1, 0]}")
+        elif params["by"] is not None and params["to"] is not None:
+            diags.error(marks.of("to"), "'move' takes 'by' or 'to', not both")
+
+    def __init__(
+        self,
+        name: str,
+        by: tuple[float, float] | None,
+        to: tuple[float, float] | None,
+        speed: float | None,
+    ):
+        super().__init__(name)
+        self.by_m = by
+        self.to_m = to
+        self.speed = speed  # m/s; None: the mission's limits.speed
+
+    def update(self) -> Status:
+        return self.not_implemented()

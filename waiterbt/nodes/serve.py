@@ -1,0 +1,28 @@
+"""``serve``: stand still while guests take their drinks."""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from waiterbt.nodes.base import Leaf
+from waiterbt.schema import Param
+
+
+class Serve(Leaf):
+    """Stand still for ``seconds`` of mission time while guests are served (report 3.8).
+
+    Reads: the mission clock. Commands: zero velocity (the robot is already at rest after a
+    dock). RUNNING until ``seconds`` have passed since it started, then SUCCESS; never
+    FAILURE.
+    """
+
+    TYPE = "serve"
+    SUMMARY = "stand still for a while so guests can take a glass"
+    PARAMS = (Param("seconds", "float", "s", 10.0, "time to stand still", min=0.0),)
+
+    def __init__(self, name: str, seconds: float):
+        super().__init__(name)
+        self.seconds = seconds
+
+    def update(self) -> Status:
+        return self.not_implemented()

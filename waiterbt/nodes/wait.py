@@ -1,0 +1,27 @@
+"""``wait``: a plain pause on the mission clock."""
+
+from __future__ import annotations
+
+from py_trees.common import Status
+
+from waiterbt.nodes.base import Leaf
+from waiterbt.schema import Param
+
+
+class Wait(Leaf):
+    """Pause for ``seconds`` of mission time.
+
+    Reads: the mission clock. Commands: nothing (the engine keeps its current target).
+    RUNNING until ``seconds`` have passed since it started, then SUCCESS; never FAILURE.
+    """
+
+    TYPE = "wait"
+    SUMMARY = "pause for a number of seconds (mission clock)"
+    PARAMS = (Param("seconds", "float", "s", doc="pause length", min=0.0),)
+
+    def __init__(self, name: str, seconds: float):
+        super().__init__(name)
+        self.seconds = seconds
+
+    def update(self) -> Status:
+        return self.not_implemented()
