@@ -86,8 +86,10 @@ def _check_guard(params: dict[str, Any], marks: ParamMarks, diags: Diagnostics) 
         )
 
 
-_SEQUENCE_DOC = """Tick the children in order; SUCCESS when all succeed, FAILURE at the first
-failure, RUNNING while a child runs."""
+_SEQUENCE_DOC = (
+    "Tick the children in order; SUCCESS when all succeed, FAILURE at the first failure,"
+    " RUNNING while a child runs."
+)
 
 CONTROL: tuple[NodeType, ...] = (
     NodeType(

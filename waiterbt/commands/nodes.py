@@ -1,15 +1,96 @@
-"""waiterbt nodes (not available yet: issue 3)."""
+"""List every node type a mission may use, with its parameters, units, defaults and summary."""
 
 from __future__ import annotations
 
 import argparse
+import json
+import math
+from typing import Any
 
-from waiterbt.errors import UsageError
+from waiterbt.mission.library import PARAM_KINDS
+from waiterbt.registry import NodeType, Registry, default_registry
+from waiterbt.schema import Param
+
+_HEADINGS = {"composite": "Composites", "decorator": "Decorators", "leaf": "Leaves"}
+_CHILDREN = {"composite": "children: a list of nodes", "decorator": "child: one node"}
+SUBTREE = {
+    "name": "<subtree>",
+    "kind": "subtree",
+    "summary": "a subtree from 'define:' (this file or an 'include:'), used like a node type",
+    "doc": "define: {NAME: {description: ..., params: {P: {type, unit, default, min, max,"
+    " choices, doc}}, tree: NODE}}; '$P' in the tree is replaced by the argument. Parameter"
+    " types: " + ", ".join(PARAM_KINDS) + ".",
+    "params": [],
+}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("args", nargs="*", help=argparse.SUPPRESS)
+    parser.add_argument("--format", choices=("text", "json"), default="text")
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UsageError("'waiterbt nodes' is not implemented yet (issue 3)")
+    registry = default_registry()
+    if args.format == "json":
+        print(json.dumps(as_json(registry), indent=2))
+    else:
+        print(as_text(registry))
+    return 0
+
+
+def as_json(registry: Registry) -> list[dict[str, Any]]:
+    """Every node type as a JSON-ready dict, then the subtree mechanism."""
+    out = [_type_json(t) for kind in _HEADINGS for t in registry.of_kind(kind)]
+    return [*out, SUBTREE]
+
+
+def _type_json(t: NodeType) -> dict[str, Any]:
+    return {
+        "name": t.name,
+        "kind": t.kind,
+        "summary": t.summary,
+        "doc": t.doc,
+        "children": {"composite": "list", "decorator": "one"}.get(t.kind),
+        "params": [_param_json(p) for p in t.params],
+    }
+
+
+def _param_json(p: Param) -> dict[str, Any]:
+    return {
+        "name": p.name,
+        "type": p.kind,
+        "unit": p.unit,
+        "required": p.required,
+        "default": None if p.required else _jsonable(p.default),
+        "min": p.min,
+        "max": p.max,
+        "exclusive_min": p.exclusive_min,
+        "choices": list(p.choices) or None,
+        "doc": p.doc,
+        "text": p.type_text(),
+    }
+
+
+def _jsonable(value: Any) -> Any:
+    if isinstance(value, float) and math.isinf(value):
+        return "inf"
+    if isinstance(value, tuple):
+        return [_jsonable(v) for v in value]
+    return value
+
+
+def as_text(registry: Registry) -> str:
+    """The listing ``waiterbt nodes`` prints."""
+    lines = ["Every node takes an optional 'name: TEXT'. Values: bare numbers are in the unit"]
+    lines.append("shown; strings like '30 cm' convert.")
+    for kind, heading in _HEADINGS.items():
+        lines += ["", heading]
+        for t in registry.of_kind(kind):
+            lines.append(f"  {t.name:<18} {t.summary}")
+            if kind in _CHILDREN:
+                lines.append(f"      {_CHILDREN[kind]}")
+            for p in t.params:
+                lines.append(
+                    f"      {p.name:<12} {p.type_text():<28} {'= ' + p.default_text():<14} {p.doc}"
+                )
+    lines += ["", "Subtrees", f"  {'<name>':<18} {SUBTREE['summary']}", f"      {SUBTREE['doc']}"]
+    return "\n".join(lines)

@@ -1,15 +1,36 @@
-"""waiterbt show (not available yet: issue 3)."""
+"""Draw a mission's behaviour tree with py_trees' own display (ascii, unicode or dot)."""
 
 from __future__ import annotations
 
 import argparse
+import sys
 
-from waiterbt.errors import UsageError
+import py_trees
+
+from waiterbt.mission import build_tree, load_mission
+
+FORMATS = ("ascii", "unicode", "dot")
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("args", nargs="*", help=argparse.SUPPRESS)
+    parser.add_argument("file", metavar="FILE", help="mission file")
+    parser.add_argument(
+        "--format", choices=FORMATS, default="ascii", help="ascii (default), unicode or dot"
+    )
+
+
+def render(root: py_trees.behaviour.Behaviour, fmt: str) -> str:
+    """The tree as text: py_trees' ascii or unicode tree, or Graphviz dot source."""
+    if fmt == "dot":
+        return py_trees.display.dot_tree(root).to_string()
+    if fmt == "unicode":
+        return py_trees.display.unicode_tree(root)
+    return py_trees.display.ascii_tree(root)
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UsageError("'waiterbt show' is not implemented yet (issue 3)")
+    mission = load_mission(args.file)
+    for diag in mission.warnings:
+        print(diag, file=sys.stderr)
+    print(render(build_tree(mission), args.format).rstrip("\n"))
+    return 0

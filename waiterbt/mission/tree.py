@@ -26,6 +26,7 @@ MAX_TREE_NODES = 5000
 MAX_EXPANSION_DEPTH = 32
 MAX_TREE_DEPTH = 100
 _SUBST = re.compile(r"^\$([A-Za-z_][A-Za-z0-9_]*)$")
+_INLINE = re.compile(r"\$([A-Za-z_][A-Za-z0-9_]*)")
 
 
 @dataclass
@@ -263,21 +264,34 @@ class _Substitution:
         value, _ = self._value(raw, mark)
         return value
 
+    def _known(self, pname: str, mark: Mark) -> bool:
+        if pname in self.values:
+            return True
+        self.diags.error(
+            mark,
+            f"unknown subtree parameter '${pname}' in '{self.define.name}'",
+            did_you_mean(pname, self.values) or "declare it under 'params:'",
+        )
+        return False
+
+    def _text(self, found: re.Match, mark: Mark) -> str:
+        """``$param`` inside longer text (``name: leg $n``): the argument as text."""
+        if not self._known(found.group(1), mark):
+            return found.group(0)
+        value = self.values[found.group(1)][0]
+        if isinstance(value, tuple):
+            return "[" + ", ".join(f"{v:g}" for v in value) + "]"
+        return f"{value:g}" if isinstance(value, float) else str(value)
+
     def _value(self, raw: Any, mark: Mark) -> tuple[Any, Mark]:
         if isinstance(raw, str):
             found = _SUBST.match(raw)
-            if not found:
-                return raw, mark
-            pname = found.group(1)
-            if pname not in self.values:
-                self.diags.error(
-                    mark,
-                    f"unknown subtree parameter '${pname}' in '{self.define.name}'",
-                    did_you_mean(pname, self.values) or "declare it under 'params:'",
-                )
-                return raw, mark
-            value, unit, arg_mark = self.values[pname]
-            return _written(value, unit, arg_mark), arg_mark
+            if found:
+                if not self._known(found.group(1), mark):
+                    return raw, mark
+                value, unit, arg_mark = self.values[found.group(1)]
+                return _written(value, unit, arg_mark), arg_mark
+            return _INLINE.sub(lambda m: self._text(m, mark), raw), mark
         if isinstance(raw, MarkedMap):
             out = MarkedMap()
             out.mark, out.key_marks, out.value_marks = raw.mark, dict(raw.key_marks), {}

@@ -1,0 +1,6 @@
+define:
+  settle:
+    params:
+      seconds: {unit: s, min: 0}
+    tree:
+      wait: {seconds: $seconds}
