@@ -137,8 +137,9 @@ class Library:
         text = read_text(shown, self.diags)
         if text is None:
             return
+        before = len(self.diags.errors)
         doc = load_text(text, shown, self.diags)
-        if doc is None:
+        if doc is None or len(self.diags.errors) > before:
             return
         if not isinstance(doc, MarkedMap):
             self.diags.error(
@@ -175,6 +176,7 @@ class Library:
         reader = MissionReader(self.diags)
         if not isinstance(raw, MarkedMap) or "tree" not in raw:
             self.broken.add(name)
+            self.defines[name] = Define(name, (), {}, None, raw_mark, mark)
             shape = "" if isinstance(raw, MarkedMap) else f", not {describe(raw)}"
             self.diags.error(
                 raw_mark,
@@ -219,7 +221,7 @@ class Library:
             spec = reader.params(decl, _DECLARATION, decl_mark, what, extra_keys=("default",))
             if spec is None:
                 continue
-            param = self._declared(pname, spec, decl_mark, what, reader)
+            param = self._declared(pname, spec, decl, what, reader)
             if param is None:
                 continue
             default = decl.get("default", REQUIRED) if isinstance(decl, dict) else REQUIRED
@@ -239,18 +241,23 @@ class Library:
         return tuple(out), marks
 
     def _declared(
-        self, pname: str, spec: dict, mark: Mark, what: str, reader: MissionReader
+        self, pname: str, spec: dict, decl: MarkedMap, what: str, reader: MissionReader
     ) -> Param | None:
         kind, unit, choices = spec["type"], spec["unit"], spec["choices"]
         if unit is not None and kind not in ("float", "vec2"):
-            reader.error(mark, f"{what}: a unit needs type float or vec2, not {kind}")
+            reader.error(
+                decl.value_mark("unit"), f"{what}: a unit needs type float or vec2, not {kind}"
+            )
             return None
         if kind == "choice":
             if not choices or not all(isinstance(c, str) for c in choices):
-                reader.error(mark, f"{what}: type choice needs 'choices', a list of words")
+                reader.error(
+                    decl.value_mark("choices" if choices else "type"),
+                    f"{what}: type choice needs 'choices', a list of words",
+                )
                 return None
         elif choices is not None:
-            reader.error(mark, f"{what}: 'choices' needs type choice")
+            reader.error(decl.value_mark("choices"), f"{what}: 'choices' needs type choice")
             return None
         return Param(
             pname,

@@ -8,12 +8,13 @@ from __future__ import annotations
 
 from dataclasses import replace
 from pathlib import Path
+from typing import Any
 
 from waiterbt.errors import Diagnostic, Diagnostics, InvalidFile, Mark
 from waiterbt.mission.checks import check_tree
 from waiterbt.mission.library import Library
 from waiterbt.mission.model import Mission, SeedProfile
-from waiterbt.mission.syntax import MissionReader, describe
+from waiterbt.mission.syntax import MissionReader, describe, references
 from waiterbt.mission.tree import TreeParser
 from waiterbt.motion import Limits
 from waiterbt.registry import Registry, default_registry
@@ -77,12 +78,26 @@ def check_mission(
     """The mission (None if it has errors) and every diagnostic, sorted, without duplicates."""
     diags = Diagnostics()
     mission = _Loader(str(path), registry or default_registry(), diags).load()
-    unique = {(str(d.mark), d.severity, d.message): d for d in diags.items}
-    ordered = sorted(unique.values(), key=lambda d: (d.mark.file, d.mark.line, d.mark.col))
+    ordered = sorted(
+        _one_per_place(diags.items), key=lambda d: (d.mark.file, d.mark.line, d.mark.col)
+    )
     if any(d.severity == "error" for d in ordered):
         return None, ordered
     assert mission is not None
     return replace(mission, warnings=tuple(ordered)), ordered
+
+
+def _one_per_place(items: list[Diagnostic]) -> list[Diagnostic]:
+    """The first error at each place (later ones there are its consequences), every warning."""
+    seen: set[Mark] = set()
+    out: dict[tuple[str, str, str], Diagnostic] = {}
+    for d in items:
+        if d.severity == "error":
+            if d.mark in seen:
+                continue
+            seen.add(d.mark)
+        out.setdefault((str(d.mark), d.severity, d.message), d)
+    return list(out.values())
 
 
 class _Loader:
@@ -97,9 +112,10 @@ class _Loader:
         text = read_text(self.file, self.diags)
         if text is None:
             return None
+        before = len(self.diags.errors)
         doc = load_text(text, self.file, self.diags)
-        if doc is None:
-            return None
+        if doc is None or len(self.diags.errors) > before:
+            return None  # values behind a YAML-level error are missing: checking them misleads
         if not isinstance(doc, MarkedMap):
             self.diags.error(
                 getattr(doc, "mark", Mark(self.file)),
@@ -128,8 +144,9 @@ class _Loader:
             return None
         parser = TreeParser(library, self.diags)
         tree = parser.parse(doc["tree"], doc.value_mark("tree"))
+        used = _used(library, doc["tree"], doc.value_mark("tree"))
         for name, define in library.defines.items():
-            if define.mark.file == self.file and name not in parser.used:
+            if define.mark.file == self.file and name not in used:
                 self.diags.warning(define.mark, f"subtree '{name}' is defined but never used")
         if tree is None or top is None or limits is None or emergency is None or seed is None:
             return None
@@ -186,3 +203,18 @@ class _Loader:
         except InvalidFile as exc:
             self.diags.items.extend(exc.diagnostics)
             return None
+
+
+def _used(library: Library, tree: Any, mark: Mark) -> set[str]:
+    """Names of the subtrees the tree uses, directly or through other subtrees."""
+    names = set(library.defines)
+    todo = [n for n, _ in references(tree, mark, library.registry, names)]
+    used: set[str] = set()
+    while todo:
+        name = todo.pop()
+        if name in used:
+            continue
+        used.add(name)
+        d = library.defines[name]
+        todo.extend(n for n, _ in references(d.body, d.body_mark, library.registry, names))
+    return used

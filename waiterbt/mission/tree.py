@@ -49,7 +49,6 @@ class TreeParser:
     library: Library
     diags: Diagnostics
     count: int = 0
-    used: set[str] = field(default_factory=set)
     too_big: bool = field(default=False)
 
     def parse(self, raw: Any, mark: Mark) -> NodeSpec | None:
@@ -212,7 +211,6 @@ class TreeParser:
     # -- defined subtrees --------------------------------------------------------------------
 
     def _use(self, define: Define, node: RawNode, path: str, via: tuple[str, ...]) -> _Draft | None:
-        self.used.add(define.name)
         if define.name in self.library.broken:
             return None  # its own errors are reported already
         if len(via) >= MAX_EXPANSION_DEPTH:

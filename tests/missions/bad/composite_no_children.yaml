@@ -1,0 +1,4 @@
+# expect: 4:13: 'sequence' has no children
+mission: lonely
+tree:
+  sequence: []

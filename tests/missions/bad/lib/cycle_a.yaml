@@ -1,0 +1,2 @@
+description: first half of a cycle
+include: cycle_b.yaml

@@ -1,0 +1,2 @@
+description: second half of a cycle
+include: cycle_a.yaml

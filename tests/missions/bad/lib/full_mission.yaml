@@ -1,0 +1,2 @@
+mission: other
+tree: dock

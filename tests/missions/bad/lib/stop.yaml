@@ -1,0 +1,3 @@
+define:
+  halt:
+    tree: dock

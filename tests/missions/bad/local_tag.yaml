@@ -1,0 +1,3 @@
+# expect: 3:7: YAML tag '!dock' is not allowed
+mission: smuggle
+tree: !dock {}

@@ -1,0 +1,3 @@
+# expect: 1:1: missing parameter 'mission' for the mission
+limits: {speed: 0.1}
+tree: dock

@@ -1,0 +1,5 @@
+# expect: 5:7: missing parameter 'seconds' for 'wait'
+mission: pause
+tree:
+  sequence:
+    - wait: {}

@@ -1,0 +1,5 @@
+# expect: 5:7: 'move' needs one of 'by' or 'to'
+mission: nowhere
+tree:
+  sequence:
+    - move: {speed: 0.1}
