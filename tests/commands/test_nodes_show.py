@@ -1,0 +1,53 @@
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+from waiterbt.cli import main
+from waiterbt.registry import default_registry
+
+ROOT = Path(__file__).resolve().parent.parent.parent
+COCKTAIL = ROOT / "tests" / "missions" / "good" / "cocktail.yaml"
+
+
+def test_nodes_text_lists_every_type_and_parameter(capsys):
+    assert main(["nodes"]) == 0
+    out = capsys.readouterr().out
+    for t in default_registry().types.values():
+        assert f"  {t.name} " in out
+        for p in t.params:
+            assert p.type_text() in out
+    assert "clear_range  float [m] > 0" in out
+    assert "Subtrees" in out
+
+
+def test_nodes_json_is_complete(capsys):
+    assert main(["nodes", "--format", "json"]) == 0
+    data = json.loads(capsys.readouterr().out)
+    by_name = {d["name"]: d for d in data}
+    assert set(default_registry().names()) | {"<subtree>"} == set(by_name)
+    speed = {p["name"]: p for p in by_name["cruise"]["params"]}["dock_range"]
+    assert (speed["unit"], speed["default"], speed["required"]) == ("m", 0.8, False)
+    assert by_name["repeat"]["children"] == "one"
+
+
+def test_show_ascii_unicode_and_dot(capsys):
+    assert main(["show", str(COCKTAIL)]) == 0
+    ascii_out = capsys.readouterr().out
+    assert ascii_out.splitlines()[0] == "-^- Repeat"
+    assert "{-} Sequence" in ascii_out and "--> Estop Guard" in ascii_out
+    assert main(["show", str(COCKTAIL), "--format", "unicode"]) == 0
+    assert "Random Direction" in capsys.readouterr().out
+    assert main(["show", str(COCKTAIL), "--format", "dot"]) == 0
+    dot = capsys.readouterr().out
+    assert dot.startswith("digraph") and '"Estop Guard"' in dot
+
+
+def test_show_bad_file_exits_2_without_traceback():
+    bad = "tests/missions/bad/unknown_type.yaml"
+    done = subprocess.run(
+        [sys.executable, "-m", "waiterbt", "show", bad], cwd=ROOT, capture_output=True, text=True
+    )
+    assert done.returncode == 2
+    assert done.stderr.startswith(f"{bad}:5:7: error: unknown node type 'crusie'")
+    assert "Traceback" not in done.stderr

@@ -1,0 +1,63 @@
+import pytest
+from py_trees.common import Status
+
+from waiterbt.decorators import MissionTimeout
+from waiterbt.nodes.base import Leaf
+from waiterbt.tree_context import BasicContext, ManualClock
+
+
+class Busy(Leaf):
+    """Test leaf: RUNNING until ``done`` is set, then SUCCESS."""
+
+    TYPE = "busy"
+    SUMMARY = "runs"
+    done = False
+
+    def update(self) -> Status:
+        return Status.SUCCESS if self.done else Status.RUNNING
+
+
+def make(seconds):
+    clock = ManualClock()
+    child = Busy("busy")
+    timeout = MissionTimeout("t", child, seconds=seconds)
+    context = BasicContext(namespace="/timeout_test", clock=clock)
+    timeout.setup(context=context)
+    child.setup(context=context)
+    return timeout, child, clock
+
+
+def test_timeout_reads_the_mission_clock_not_wall_time():
+    timeout, child, clock = make(2.0)
+    for _ in range(3):  # no mission time passes: never times out, however long this takes
+        timeout.tick_once()
+        assert timeout.status == Status.RUNNING
+    clock.advance(1.99)
+    timeout.tick_once()
+    assert timeout.status == Status.RUNNING
+    clock.advance(0.01)
+    timeout.tick_once()
+    assert timeout.status == Status.FAILURE
+    assert child.status == Status.INVALID
+    assert timeout.feedback_message.startswith("timed out")
+
+
+def test_timeout_passes_an_early_success_through():
+    timeout, child, clock = make(2.0)
+    timeout.tick_once()
+    clock.advance(1.0)
+    child.done = True
+    timeout.tick_once()
+    assert timeout.status == Status.SUCCESS
+
+
+def test_timeout_restarts_its_clock_on_each_run():
+    timeout, child, clock = make(1.0)
+    clock.advance(5.0)  # time before the first tick does not count
+    timeout.tick_once()
+    assert timeout.status == Status.RUNNING
+
+
+def test_setup_without_a_context_is_a_clear_error():
+    with pytest.raises(TypeError, match="needs context"):
+        MissionTimeout("t", Busy("b"), seconds=1.0).setup()
