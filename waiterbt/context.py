@@ -21,6 +21,7 @@ import py_trees
 from waiterbt.drivers.base import Observation
 from waiterbt.motion import MotionEngine, MotionState
 from waiterbt.robot import DIRECTIONS, REPORT_SENSORS, RobotProfile
+from waiterbt.tree_context import ManualClock, release_namespace
 
 _RUN_IDS = itertools.count(1)  # only hands out unique namespace names
 
@@ -34,7 +35,7 @@ class MissionContext:
     dt_s: float
     seed: int
     goals: Sequence[tuple[float, float]] = ()
-    now_s: float = 0.0
+    clock: ManualClock = field(default_factory=ManualClock)
     obs: Observation | None = None
     motion: MotionState = field(default_factory=lambda: MotionState((0.0, 0.0), (0.0, 0.0), (0.0, 0.0)))
     estops: int = 0
@@ -49,8 +50,8 @@ class MissionContext:
 
     # --- clock -----------------------------------------------------------------------------
     def now(self) -> float:
-        """The mission clock in seconds (simulated or wall, as the runner drives it)."""
-        return self.now_s
+        """The mission clock in seconds: tick count times the tick period, never wall time."""
+        return self.clock.now()
 
     # --- events and counters ---------------------------------------------------------------
     def emit(self, event: str) -> None:
@@ -58,15 +59,13 @@ class MissionContext:
         self.events.append(event)
 
     # --- blackboard ------------------------------------------------------------------------
-    def blackboard(self, name: str) -> py_trees.blackboard.Client:
-        """A blackboard client in this run's namespace (keys never collide across runs)."""
-        return py_trees.blackboard.Client(name=name, namespace=self.namespace)
+    def read(self, key: str, default: Any = None) -> Any:
+        """A key of this run's blackboard (for the trace; nodes use their own clients)."""
+        return py_trees.blackboard.Blackboard.storage.get(f"{self.namespace}/{key}", default)
 
     def clear_blackboard(self) -> None:
         """Remove every key of this run from py_trees' (process-wide) blackboard storage."""
-        prefix = self.namespace + "/"
-        for key in [k for k in py_trees.blackboard.Blackboard.storage if k.startswith(prefix)]:
-            py_trees.blackboard.Blackboard.unset(key)
+        release_namespace(self.namespace)
 
     # --- ranges ----------------------------------------------------------------------------
     def sensors_for_direction(self, n: int, report: bool = False) -> tuple[int, ...]:
@@ -112,9 +111,6 @@ class MissionContext:
     def moving(self, eps: float = 1e-6) -> bool:
         vx, vy = self.motion.velocity
         return math.hypot(vx, vy) > eps
-
-    def extra(self) -> dict[str, Any]:
-        return {}
 
 
 def _usable(r: float) -> float:

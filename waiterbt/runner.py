@@ -25,7 +25,7 @@ from waiterbt.analysis import central_difference, trapezoid_distance
 from waiterbt.context import MissionContext
 from waiterbt.drivers.base import Driver, open_driver
 from waiterbt.errors import DriverError, UsageError
-from waiterbt.missions import Mission, build_tree
+from waiterbt.mission import Mission, build_tree
 from waiterbt.motion import MotionEngine
 from waiterbt.robot import RobotProfile, load_robot
 from waiterbt.sim.world import World, load_world
@@ -149,7 +149,7 @@ class Run:
         driver, ctx = self.driver, self.ctx
         obs = driver.read()
         ctx.obs = obs
-        ctx.now_s = self.ticks * self.dt
+        ctx.clock.t_s = self.ticks * self.dt
         ctx.events.clear()
         status = py_trees.common.Status.RUNNING
         if tree:
@@ -173,7 +173,7 @@ class Run:
 
     def _trace_row(self, obs: Any, vx: float, vy: float, truth: Any, tree: bool) -> None:
         tip = self.tree.tip() if tree else None
-        direction = self.ctx.blackboard_direction() if hasattr(self.ctx, "blackboard_direction") else ""
+        direction = self.ctx.read("direction", "")
         row = [
             fmt(obs.t),
             tip.name if tip else "stop",

@@ -34,7 +34,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from waiterbt.missions import load_mission
+    from waiterbt.mission import load_mission
     from waiterbt.runner import RunOptions, run_mission
 
     mission = load_mission(args.mission)
