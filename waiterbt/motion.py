@@ -1,13 +1,45 @@
-"""The shared jerk-limited S-curve motion engine (MOTION.md section 2).
+"""The shared jerk-limited S-curve motion engine (MOTION.md sections 1-2).
 
-This module so far holds the limits and the closed forms of MOTION.md section 1; the engine
-itself is being written.
+One ``MotionEngine`` per robot, ticked once per control step in Ruckig's style: the kinematic
+state goes in and comes out of every ``step`` explicitly; the engine instance holds only the
+current *intent* (a velocity, a position, or a stop) and the plan it made for it.
+
+    engine = MotionEngine(Limits(speed=0.1, accel=0.5, jerk=1.8))
+    state = MotionState()                     # at rest at the origin
+    engine.velocity(0.1, 0.0)                 # Accelerate / Cruise
+    out = engine.step(state, 0.05)            # out.state -> command out.state.velocity
+    state = out.state                         # ... next tick, feed it back
+    engine.stop("emergency")                  # any intent, from any state
+
+Intents: ``velocity(vx, vy)`` reaches and holds a velocity (m/s; its norm is capped at the speed
+limit, or each component with ``planar="manhattan"``); ``move_to(x, y)`` / ``move_by(dx, dy)``
+land at rest exactly on a position (m; ``move_by`` is relative to the position of the state
+given at the next step); ``stop(kind)`` brings the robot to rest: ``"smooth"`` with the mission
+limits, ``"emergency"`` with the engine's emergency limits (still jerk-limited), ``"hard"`` to
+zero velocity in one step (the report's e-stop, kept for comparison). Setting the same intent
+again keeps the running plan (a node may set it every tick); ``move_by`` is always a new move.
+
+Profiles: ``"optimal"`` plans time-optimal jerk-limited pieces with Ruckig (``motion_plan``);
+``"seed"`` is the report's incremental rule (``motion_seed``). Planar modes: ``"synchronized"``
+keeps every piece on one straight line, so the limits hold on the norm of the planar vectors;
+``"manhattan"`` treats the axes independently with the limits per axis (the report's
+alternation for ``seed``; for ``optimal`` each axis its own 1-D time-optimal profile, since
+advancing the axes on alternate steps would break the jerk limit).
+
+Seed moves (``move_to``/``move_by`` with ``profile="seed"``): the seed rule ramps to the speed
+limit along the line to the target and starts its own braking when the remaining distance falls
+within the seed braking distance plus one slot of travel; it therefore stops short by up to one
+slot's travel (``speed * period``; a few mm to cm at the report's values), and the residual is
+then covered by an optimal rest-to-rest move under the mission limits, which lands to 1e-9 m.
 """
 
 from __future__ import annotations
 
 import math
 from dataclasses import dataclass
+
+from waiterbt.motion_plan import Planner
+from waiterbt.motion_seed import SeedProfile, SeedRamp, seed_stop_distance
 
 
 @dataclass(frozen=True)
@@ -60,3 +92,280 @@ def rest_to_rest_duration(distance: float, limits: Limits) -> float:
     if d >= 2.0 * a**3 / j**2:
         return a / j + math.sqrt(a * a / (j * j) + 4.0 * d / a)
     return 4.0 * (d / (2.0 * j)) ** (1.0 / 3.0)
+
+
+PROFILES = ("optimal", "seed")
+PLANAR_MODES = ("synchronized", "manhattan")
+STOP_KINDS = ("smooth", "emergency", "hard")
+
+__all__ = [
+    "EMERGENCY",
+    "Limits",
+    "MotionEngine",
+    "MotionState",
+    "SeedProfile",
+    "Step",
+    "rest_to_rest_duration",
+    "stop_time_distance",
+    "stopping_distance",
+]
+
+
+@dataclass(frozen=True)
+class MotionState:
+    """Planar kinematic state: position m, velocity m/s, acceleration m/s², as (x, y)."""
+
+    position: tuple[float, float] = (0.0, 0.0)
+    velocity: tuple[float, float] = (0.0, 0.0)
+    acceleration: tuple[float, float] = (0.0, 0.0)
+
+
+@dataclass(frozen=True)
+class Step:
+    """One engine step: the new state (``state.velocity`` is the command), the step's mean jerk
+    (m/s³, the change of acceleration over the step divided by dt), and whether the intent's
+    target is reached (velocity held, position landed on, or at rest after a stop)."""
+
+    state: MotionState
+    jerk: tuple[float, float]
+    reached: bool
+
+
+class MotionEngine:
+    """The robot's one motion engine: intents in, one ``step(state, dt)`` per control tick."""
+
+    def __init__(
+        self,
+        limits: Limits,
+        emergency: Limits = EMERGENCY,
+        profile: str = "optimal",
+        planar: str = "synchronized",
+        seed_profile: SeedProfile = SeedProfile(),  # noqa: B008 (frozen, immutable)
+    ) -> None:
+        if profile not in PROFILES:
+            raise ValueError(f"unknown motion profile {profile!r}; expected one of {PROFILES}")
+        if planar not in PLANAR_MODES:
+            raise ValueError(f"unknown planar mode {planar!r}; expected one of {PLANAR_MODES}")
+        self.emergency = emergency
+        self.profile = profile
+        self.planar = planar
+        self.seed_profile = seed_profile
+        self._limits = limits
+        self._planner = Planner()
+        self._intent: tuple = ("stop", "smooth")
+        self._run = None  # the executor of the intent, built at the next step
+        self._last: MotionState | None = None
+        self._reached = False
+
+    # -- configuration and introspection ---------------------------------------------------
+
+    @property
+    def limits(self) -> Limits:
+        """The mission limits; setting them re-plans the current intent at the next step."""
+        return self._limits
+
+    @limits.setter
+    def limits(self, limits: Limits) -> None:
+        self._limits = limits
+        self._run = None
+
+    @property
+    def target_kind(self) -> str:
+        """``"velocity"``, ``"position"`` or ``"stop"``."""
+        kind = self._intent[0]
+        return "position" if kind in ("move_to", "move_by") else kind
+
+    @property
+    def stop_kind(self) -> str | None:
+        """The kind of the current stop (``"smooth"``, ``"emergency"``, ``"hard"``), or None."""
+        return self._intent[1] if self._intent[0] == "stop" else None
+
+    @property
+    def target(self) -> tuple[float, float] | None:
+        """Velocity target (m/s), position target (m; a ``move_by`` once resolved), or None."""
+        kind, arg = self._intent
+        return None if kind in ("stop", "move_by") else arg
+
+    @property
+    def reached(self) -> bool:
+        """Whether the last step reached the current intent's target (False after a new one)."""
+        return self._reached
+
+    # -- intents -----------------------------------------------------------------------------
+
+    def velocity(self, vx: float, vy: float) -> None:
+        """Reach and hold velocity (vx, vy) m/s."""
+        self._set(("velocity", _pair(vx, vy)))
+
+    def move_to(self, x: float, y: float) -> None:
+        """Land at rest on position (x, y) m."""
+        self._set(("move_to", _pair(x, y)))
+
+    def move_by(self, dx: float, dy: float) -> None:
+        """Land at rest (dx, dy) m away from the position given at the next step."""
+        self._intent = ("move_by", _pair(dx, dy))
+        self._run, self._reached = None, False
+
+    def stop(self, kind: str = "smooth") -> None:
+        """Come to rest: ``"smooth"``, ``"emergency"`` or ``"hard"`` (see the module doc)."""
+        if kind not in STOP_KINDS:
+            raise ValueError(f"unknown stop kind {kind!r}; expected one of {STOP_KINDS}")
+        self._set(("stop", kind))
+
+    def _set(self, intent: tuple) -> None:
+        if intent != self._intent:
+            self._intent = intent
+            self._run, self._reached = None, False
+
+    # -- the control step --------------------------------------------------------------------
+
+    def step(self, state: MotionState, dt: float) -> Step:
+        """Advance ``dt`` s from ``state``; returns the state to command and feed back next."""
+        if not (dt > 0.0 and math.isfinite(dt)):
+            raise ValueError(f"control step dt must be a positive number of seconds, got {dt!r}")
+        (x, y), (vx, vy), (ax, ay) = state.position, state.velocity, state.acceleration
+        s = (x, y, vx, vy, ax, ay)
+        run = self._run
+        if run is None or (run.replans and state != self._last):
+            run = self._run = self._build(s)
+        nx, ny, nvx, nvy, nax, nay, reached = run.step(s, dt)
+        out = MotionState((nx, ny), (nvx, nvy), (nax, nay))
+        self._last, self._reached = out, reached
+        return Step(out, ((nax - ax) / dt, (nay - ay) / dt), reached)
+
+    def _build(self, s: tuple):
+        kind, arg = self._intent
+        if kind == "move_by":
+            arg = (s[0] + arg[0], s[1] + arg[1])
+            self._intent = ("move_to", arg)
+            kind = "move_to"
+        seed = self.profile == "seed"
+        if kind == "stop" and arg == "hard":
+            return _HardRun()
+        if kind == "stop" and arg == "emergency":
+            start = s[:4] + (0.0, 0.0) if seed else s  # seed velocities are piecewise constant
+            return _PlanRun(self._velocity_plan(start, (0.0, 0.0), self.emergency), not seed)
+        target = (0.0, 0.0) if kind == "stop" else arg
+        if seed:
+            return _SeedRun(self, s, target, kind == "move_to")
+        if kind == "move_to":
+            return _PlanRun(self._position_plan(s, target, self._limits), True)
+        return _PlanRun(self._velocity_plan(s, target, self._limits), True)
+
+    def _velocity_plan(self, s: tuple, v1: tuple[float, float], lim: Limits) -> list:
+        v1 = self._cap(v1)
+        if self.planar == "manhattan":
+            return self._planner.axes(s, lim, v1=v1)
+        return self._planner.velocity(s, v1, lim, self._limits.speed)
+
+    def _position_plan(self, s: tuple, p1: tuple[float, float], lim: Limits) -> list:
+        if self.planar == "manhattan":
+            return self._planner.axes(s, lim, p1=p1)
+        return self._planner.position(s, p1, lim)
+
+    def _cap(self, v: tuple[float, float]) -> tuple[float, float]:
+        """The velocity target within the speed limit (norm, or per axis for manhattan)."""
+        vmax = self._limits.speed
+        if self.planar == "manhattan":
+            return (max(-vmax, min(vmax, v[0])), max(-vmax, min(vmax, v[1])))
+        n = math.hypot(v[0], v[1])
+        return v if n <= vmax else (v[0] * vmax / n, v[1] * vmax / n)
+
+
+def _pair(a: float, b: float) -> tuple[float, float]:
+    a, b = float(a), float(b)
+    if not (math.isfinite(a) and math.isfinite(b)):
+        raise ValueError(f"motion target must be finite numbers, got ({a!r}, {b!r})")
+    return (a, b)
+
+
+class _PlanRun:
+    """Samples a plan of pieces on its own clock; the last piece (a ``Hold``) is the target."""
+
+    __slots__ = ("pieces", "i", "t", "t0", "replans")
+
+    def __init__(self, pieces: list, replans: bool) -> None:
+        self.pieces, self.i, self.t, self.t0, self.replans = pieces, 0, 0.0, 0.0, replans
+
+    def step(self, s: tuple, dt: float) -> tuple:
+        self.t += dt
+        pieces = self.pieces
+        while self.t - self.t0 >= pieces[self.i].duration:
+            self.t0 += pieces[self.i].duration
+            self.i += 1
+        piece = pieces[self.i]
+        return (*piece.sample(self.t - self.t0), self.i == len(pieces) - 1)
+
+
+class _HardRun:
+    """Zero velocity at once, where the robot is; reports the acceleration that implies."""
+
+    replans = False
+
+    def step(self, s: tuple, dt: float) -> tuple:
+        x, y, vx, vy, _, _ = s
+        return (x, y, 0.0, 0.0, -vx / dt, -vy / dt, True)
+
+
+class _SeedRun:
+    """The seed rule toward a velocity, or a seed move: ramp, brake, then settle the residual."""
+
+    replans = False
+
+    def __init__(self, engine: MotionEngine, s: tuple, target, is_move: bool) -> None:
+        self.engine = engine
+        self.manhattan = engine.planar == "manhattan"
+        self.goal = target if is_move else None
+        self.settle: _PlanRun | None = None
+        self.braking = False
+        self._cache = (math.nan, 0.0, 0.0)
+        if is_move:
+            dx, dy = target[0] - s[0], target[1] - s[1]
+            dist = math.hypot(dx, dy)
+            self.u = (dx / dist, dy / dist) if dist > 0.0 else (0.0, 0.0)
+            vmax = engine.limits.speed
+            target = (self.u[0] * vmax, self.u[1] * vmax)
+        self.ramp = SeedRamp((s[2], s[3]), engine._cap(target), engine.seed_profile, self.manhattan)
+
+    def step(self, s: tuple, dt: float) -> tuple:
+        if self.settle is not None:
+            return self.settle.step(s, dt)
+        x, y, vx, vy, _, _ = s
+        if self.goal is not None and not self.braking and self.ramp.slot_due and self._near(s):
+            self.braking = True
+            self.ramp = SeedRamp((vx, vy), (0.0, 0.0), self.engine.seed_profile, self.manhattan)
+        nvx, nvy, reached = self.ramp.advance(vx, vy, dt)
+        nx, ny = x + nvx * dt, y + nvy * dt
+        out = (nx, ny, nvx, nvy, (nvx - vx) / dt, (nvy - vy) / dt)
+        if self.goal is None:
+            return (*out, reached)
+        if self.braking and nvx == 0.0 and nvy == 0.0:
+            plan = self.engine._position_plan(
+                (nx, ny, 0.0, 0.0, 0.0, 0.0), self.goal, self.engine.limits
+            )
+            self.settle = _PlanRun(plan, False)
+        return (*out, False)
+
+    def _near(self, s: tuple) -> bool:
+        """Whether braking now stops within the remaining distance plus one slot of travel."""
+        x, y, vx, vy, _, _ = s
+        period = self.ramp.period
+        gx, gy = self.goal[0] - x, self.goal[1] - y
+        if not self.manhattan:
+            speed = vx * self.u[0] + vy * self.u[1]
+            left = gx * self.u[0] + gy * self.u[1]
+            return left <= self._stop(abs(speed), 1.0) + abs(speed) * period
+        return any(
+            abs(g) > 0.0
+            and g * v >= 0.0
+            and abs(g) <= self._stop(abs(v), 2.0) + 2 * abs(v) * period
+            for g, v in ((gx, vx), (gy, vy))
+        )
+
+    def _stop(self, speed: float, hold: float) -> float:
+        if self._cache[0] != speed or self._cache[1] != hold:
+            d = seed_stop_distance(speed, self.engine.seed_profile, hold)
+            self._cache = (speed, hold, d)
+        return self._cache[2]
+
+
