@@ -367,5 +367,3 @@ class _SeedRun:
             d = seed_stop_distance(speed, self.engine.seed_profile, hold)
             self._cache = (speed, hold, d)
         return self._cache[2]
-
-

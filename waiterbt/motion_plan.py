@@ -25,7 +25,7 @@ import math
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-from ruckig import ControlInterface, InputParameter, Result, Ruckig, Trajectory
+from ruckig import ControlInterface, InputParameter, Result, Ruckig, RuckigError, Trajectory
 
 if TYPE_CHECKING:
     from waiterbt.motion import Limits
@@ -132,13 +132,17 @@ class Planner:
         self._inp = InputParameter(1)
 
     def _solve(self, p0, v0, a0, lim: Limits, target_p=None, target_v=0.0) -> Trajectory:
+        """A 1-D Ruckig trajectory from (p0, v0, a0) to ``target_p`` (or to ``target_v``).
+
+        Ruckig 0.19.4 can fail exactly on a boundary between its profile cases (e.g. a move of
+        exactly 2a³/j²); the retries shave the accel and jerk limits by 1e-10, then 1e-8
+        relative, which stays within the limits and changes the duration by as little.
+        """
         inp = self._inp
         inp.current_position = [p0]
         inp.current_velocity = [v0]
         inp.current_acceleration = [a0]
         inp.max_velocity = [lim.speed]
-        inp.max_acceleration = [lim.accel]
-        inp.max_jerk = [lim.jerk]
         inp.target_acceleration = [0.0]
         inp.target_velocity = [target_v]
         if target_p is None:
@@ -146,11 +150,17 @@ class Planner:
         else:
             inp.control_interface = ControlInterface.Position
             inp.target_position = [target_p]
-        traj = Trajectory(1)
-        result = self._otg.calculate(inp, traj)
-        if result not in (Result.Working, Result.Finished):
-            raise RuntimeError(f"Ruckig failed ({result}) from p={p0} v={v0} a={a0} under {lim}")
-        return traj
+        for shave in (1.0, 1.0 - 1e-10, 1.0 - 1e-8):
+            inp.max_acceleration = [lim.accel * shave]
+            inp.max_jerk = [lim.jerk * shave]
+            traj = Trajectory(1)
+            try:
+                result = self._otg.calculate(inp, traj)
+            except RuckigError:
+                continue
+            if result in (Result.Working, Result.Finished):
+                return traj
+        raise RuntimeError(f"Ruckig failed from p={p0} v={v0} a={a0} to {target_p} under {lim}")
 
     # -- synchronized (straight-line) plans ------------------------------------------------
 
