@@ -279,3 +279,14 @@ def test_move_on_ruckig_profile_boundary_lands():
     steps, final = run(engine, MotionState(), 0.01)
     assert final.position == (0.0010000000000000009, 0.0)
     assert len(steps) * 0.01 == pytest.approx(rest_to_rest_duration(0.001, lim), abs=0.01)
+
+
+def test_emergency_limits_are_never_gentler_than_the_mission():
+    engine = MotionEngine(Limits(speed=1.0, accel=3.0, jerk=50.0))
+    assert engine.emergency_limits == Limits(speed=1.0, accel=3.0, jerk=50.0)
+    engine.velocity(1.0, 0.0)
+    _, state = run(engine, MotionState(), 0.01, steps=10)  # accelerating at 3 m/s²
+    engine.stop("emergency")
+    steps, final = run(engine, state, 0.01)
+    assert final.position[0] - state.position[0] < 0.05
+    assert_within(steps, engine.emergency_limits, 0.01)

@@ -27,10 +27,15 @@ alternation for ``seed``; for ``optimal`` each axis its own 1-D time-optimal pro
 advancing the axes on alternate steps would break the jerk limit).
 
 Seed moves (``move_to``/``move_by`` with ``profile="seed"``): the seed rule ramps to the speed
-limit along the line to the target and starts its own braking when the remaining distance falls
-within the seed braking distance plus one slot of travel; it therefore stops short by up to one
-slot's travel (``speed * period``; a few mm to cm at the report's values), and the residual is
-then covered by an optimal rest-to-rest move under the mission limits, which lands to 1e-9 m.
+limit along the line to the target and brakes by its own rule at the last slot from which it can
+still stop short of the target (per line, or per axis with ``manhattan``). The discrete rule
+stops short by up to a slot's worth of speed gain: measured 0.2-2.4 cm (synchronized) and
+4-12 cm (manhattan, whose per-axis prediction is rougher) at the report's values and 0.2 m/s.
+An optimal rest-to-rest move under the mission limits then covers the residual and lands to
+1e-9 m, so ``reached`` always means "on the target".
+
+Emergency stops use ``emergency_limits``: the harder of ``emergency`` and the mission's accel and
+jerk (an emergency stop is never gentler than a smooth one), under the mission's speed limit.
 """
 
 from __future__ import annotations
@@ -39,7 +44,7 @@ import math
 from dataclasses import dataclass
 
 from waiterbt.motion_plan import Planner
-from waiterbt.motion_seed import SeedProfile, SeedRamp, seed_stop_distance
+from waiterbt.motion_seed import SeedProfile, SeedRun
 
 
 @dataclass(frozen=True)
@@ -170,6 +175,13 @@ class MotionEngine:
         self._run = None
 
     @property
+    def emergency_limits(self) -> Limits:
+        """Limits of an emergency stop: the harder of ``emergency`` and the mission's accel and
+        jerk, so an emergency stop is never gentler than a smooth one."""
+        e, m = self.emergency, self._limits
+        return Limits(m.speed, max(e.accel, m.accel), max(e.jerk, m.jerk))
+
+    @property
     def target_kind(self) -> str:
         """``"velocity"``, ``"position"`` or ``"stop"``."""
         kind = self._intent[0]
@@ -244,10 +256,19 @@ class MotionEngine:
             return _HardRun()
         if kind == "stop" and arg == "emergency":
             start = s[:4] + (0.0, 0.0) if seed else s  # seed velocities are piecewise constant
-            return _PlanRun(self._velocity_plan(start, (0.0, 0.0), self.emergency), not seed)
+            return _PlanRun(self._velocity_plan(start, (0.0, 0.0), self.emergency_limits), not seed)
         target = (0.0, 0.0) if kind == "stop" else arg
         if seed:
-            return _SeedRun(self, s, target, kind == "move_to")
+            if kind == "move_to":
+                return SeedRun(
+                    s,
+                    target,
+                    self.seed_profile,
+                    self.planar == "manhattan",
+                    self._limits.speed,
+                    self._settle,
+                )
+            return SeedRun(s, self._cap(target), self.seed_profile, self.planar == "manhattan")
         if kind == "move_to":
             return _PlanRun(self._position_plan(s, target, self._limits), True)
         return _PlanRun(self._velocity_plan(s, target, self._limits), True)
@@ -262,6 +283,10 @@ class MotionEngine:
         if self.planar == "manhattan":
             return self._planner.axes(s, lim, p1=p1)
         return self._planner.position(s, p1, lim)
+
+    def _settle(self, s: tuple, goal: tuple[float, float]) -> _PlanRun:
+        """The optimal rest-to-rest move finishing a seed move."""
+        return _PlanRun(self._position_plan(s, goal, self._limits), False)
 
     def _cap(self, v: tuple[float, float]) -> tuple[float, float]:
         """The velocity target within the speed limit (norm, or per axis for manhattan)."""
@@ -305,65 +330,3 @@ class _HardRun:
     def step(self, s: tuple, dt: float) -> tuple:
         x, y, vx, vy, _, _ = s
         return (x, y, 0.0, 0.0, -vx / dt, -vy / dt, True)
-
-
-class _SeedRun:
-    """The seed rule toward a velocity, or a seed move: ramp, brake, then settle the residual."""
-
-    replans = False
-
-    def __init__(self, engine: MotionEngine, s: tuple, target, is_move: bool) -> None:
-        self.engine = engine
-        self.manhattan = engine.planar == "manhattan"
-        self.goal = target if is_move else None
-        self.settle: _PlanRun | None = None
-        self.braking = False
-        self._cache = (math.nan, 0.0, 0.0)
-        if is_move:
-            dx, dy = target[0] - s[0], target[1] - s[1]
-            dist = math.hypot(dx, dy)
-            self.u = (dx / dist, dy / dist) if dist > 0.0 else (0.0, 0.0)
-            vmax = engine.limits.speed
-            target = (self.u[0] * vmax, self.u[1] * vmax)
-        self.ramp = SeedRamp((s[2], s[3]), engine._cap(target), engine.seed_profile, self.manhattan)
-
-    def step(self, s: tuple, dt: float) -> tuple:
-        if self.settle is not None:
-            return self.settle.step(s, dt)
-        x, y, vx, vy, _, _ = s
-        if self.goal is not None and not self.braking and self.ramp.slot_due and self._near(s):
-            self.braking = True
-            self.ramp = SeedRamp((vx, vy), (0.0, 0.0), self.engine.seed_profile, self.manhattan)
-        nvx, nvy, reached = self.ramp.advance(vx, vy, dt)
-        nx, ny = x + nvx * dt, y + nvy * dt
-        out = (nx, ny, nvx, nvy, (nvx - vx) / dt, (nvy - vy) / dt)
-        if self.goal is None:
-            return (*out, reached)
-        if self.braking and nvx == 0.0 and nvy == 0.0:
-            plan = self.engine._position_plan(
-                (nx, ny, 0.0, 0.0, 0.0, 0.0), self.goal, self.engine.limits
-            )
-            self.settle = _PlanRun(plan, False)
-        return (*out, False)
-
-    def _near(self, s: tuple) -> bool:
-        """Whether braking now stops within the remaining distance plus one slot of travel."""
-        x, y, vx, vy, _, _ = s
-        period = self.ramp.period
-        gx, gy = self.goal[0] - x, self.goal[1] - y
-        if not self.manhattan:
-            speed = vx * self.u[0] + vy * self.u[1]
-            left = gx * self.u[0] + gy * self.u[1]
-            return left <= self._stop(abs(speed), 1.0) + abs(speed) * period
-        return any(
-            abs(g) > 0.0
-            and g * v >= 0.0
-            and abs(g) <= self._stop(abs(v), 2.0) + 2 * abs(v) * period
-            for g, v in ((gx, vx), (gy, vy))
-        )
-
-    def _stop(self, speed: float, hold: float) -> float:
-        if self._cache[0] != speed or self._cache[1] != hold:
-            d = seed_stop_distance(speed, self.engine.seed_profile, hold)
-            self._cache = (speed, hold, d)
-        return self._cache[2]

@@ -58,18 +58,27 @@ class SeedAxis:
 
     def update(self, v: float) -> tuple[float, bool]:
         """One update from component ``v``: (new component, whether anything changed)."""
+        new, self.dv, changed = self._next(v)
+        return new, changed
+
+    def peek(self, v: float) -> float:
+        """The component the next update would give, without updating."""
+        return self._next(v)[0]
+
+    def _next(self, v: float) -> tuple[float, float, bool]:
+        dv = self.dv
         if abs(self.target - v) <= self.tol:
-            return self.target, v != self.target
+            return self.target, dv, v != self.target
         if (v - self.start) * self.sign <= self.half:
-            self.dv = self.dv + self.step
+            dv = dv + self.step
         else:
-            self.dv = self.dv - self.step
-            if self.dv < self.step / 2.0:  # never stall short of the target
-                self.dv = self.step
-        v = v + self.sign * self.dv
+            dv = dv - self.step
+            if dv < self.step / 2.0:  # never stall short of the target
+                dv = self.step
+        v = v + self.sign * dv
         if (v - self.target) * self.sign >= -self.tol:
             v = self.target
-        return v, True
+        return v, dv, True
 
 
 class SeedRamp:
@@ -99,6 +108,13 @@ class SeedRamp:
         self.axis = 0  # manhattan: the axis of the next slot
         self.idle = 0  # consecutive slots that changed nothing
         self.confirmed = False
+
+    def brake_axis(self, i: int, v: float) -> None:
+        """Ramp component ``i`` (now ``v`` m/s) to rest instead of to its target."""
+        self.axes = tuple(
+            SeedAxis(v, 0.0, a.step) if k == i else a for k, a in enumerate(self.axes)
+        )
+        self.confirmed, self.idle = False, 0
 
     @property
     def slot_due(self) -> bool:
@@ -154,3 +170,75 @@ def seed_stop_distance(speed: float, profile: SeedProfile, hold_factor: float) -
         v, changed = axis.update(v)
         dist += v * profile.decel_period_s * hold_factor
     return dist
+
+
+class SeedRun:
+    """Runs one seed intent: a ramp to a velocity, or a move (ramp, brake, then settle).
+
+    A move ramps to ``cruise_speed`` m/s along the line to the goal; at each slot it checks
+    whether one more slot before braking would still stop within the remaining distance, and
+    brakes if not (per line with ``synchronized``, per axis with ``manhattan``). At rest,
+    ``settle(state, goal)`` (an optimal rest-to-rest move) covers the residual.
+    """
+
+    replans = False
+
+    def __init__(
+        self, s, target, profile: SeedProfile, manhattan: bool, cruise_speed=0.0, settle=None
+    ):
+        self.profile, self.manhattan = profile, manhattan
+        self.goal = target if settle is not None else None
+        self.settle_with, self.settle = settle, None
+        self._cache: dict[tuple[float, float], float] = {}
+        v0 = (s[2], s[3])
+        if self.goal is not None:
+            dx, dy = target[0] - s[0], target[1] - s[1]
+            dist = math.hypot(dx, dy)
+            self.u = (dx / dist, dy / dist) if dist > 0.0 else (0.0, 0.0)
+            target = (self.u[0] * cruise_speed, self.u[1] * cruise_speed)
+        self.braking = [target[0] == 0.0, target[1] == 0.0]
+        self.ramp = SeedRamp(v0, target, profile, manhattan)
+
+    def step(self, s: tuple, dt: float) -> tuple:
+        if self.settle is not None:
+            return self.settle.step(s, dt)
+        x, y, vx, vy, _, _ = s
+        if self.goal is not None and self.ramp.slot_due and not all(self.braking):
+            self._maybe_brake(s)
+        nvx, nvy, reached = self.ramp.advance(vx, vy, dt)
+        nx, ny = x + nvx * dt, y + nvy * dt
+        out = (nx, ny, nvx, nvy, (nvx - vx) / dt, (nvy - vy) / dt)
+        if self.goal is None:
+            return (*out, reached)
+        if all(self.braking) and nvx == 0.0 and nvy == 0.0:
+            self.settle = self.settle_with((nx, ny, 0.0, 0.0, 0.0, 0.0), self.goal)
+        return (*out, False)
+
+    def _maybe_brake(self, s: tuple) -> None:
+        x, y, vx, vy, _, _ = s
+        ramp, p = self.ramp, self.profile
+        if not self.manhattan:
+            ux, uy = self.u
+            left = (self.goal[0] - x) * ux + (self.goal[1] - y) * uy
+            nxt = abs(ramp.axes[0].peek(vx) * ux + ramp.axes[1].peek(vy) * uy)
+            if nxt * p.accel_period_s + self._stop(nxt, 1.0) > left:
+                self.ramp = SeedRamp((vx, vy), (0.0, 0.0), p, False)
+                self.braking = [True, True]
+            return
+        i = ramp.axis
+        if self.braking[i]:
+            return
+        v = (vx, vy)[i]
+        left = abs(self.goal[i] - (x, y)[i])
+        nxt = abs(ramp.axes[i].peek(v))
+        if 2.0 * nxt * p.accel_period_s + self._stop(nxt, 2.0) > left:
+            ramp.brake_axis(i, v)
+            self.braking[i] = True
+
+    def _stop(self, speed: float, hold: float) -> float:
+        key = (speed, hold)
+        if key not in self._cache:
+            if len(self._cache) > 64:
+                self._cache.clear()
+            self._cache[key] = seed_stop_distance(speed, self.profile, hold)
+        return self._cache[key]
