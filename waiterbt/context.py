@@ -37,7 +37,9 @@ class MissionContext:
     goals: Sequence[tuple[float, float]] = ()
     clock: ManualClock = field(default_factory=ManualClock)
     obs: Observation | None = None
-    motion: MotionState = field(default_factory=lambda: MotionState((0.0, 0.0), (0.0, 0.0), (0.0, 0.0)))
+    motion: MotionState = field(
+        default_factory=lambda: MotionState((0.0, 0.0), (0.0, 0.0), (0.0, 0.0))
+    )
     estops: int = 0
     docks: int = 0
     events: list[str] = field(default_factory=list)

@@ -47,9 +47,7 @@ def plot_trace(trace_path: str | Path, out_path: str | Path, world: Any = None) 
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
     except ImportError:
-        raise UsageError(
-            "plotting needs matplotlib: pip install 'waiterbt[plot]'"
-        ) from None
+        raise UsageError("plotting needs matplotlib: pip install 'waiterbt[plot]'") from None
     try:
         trace = read_trace(trace_path)
     except FileNotFoundError:
@@ -66,19 +64,30 @@ def plot_trace(trace_path: str | Path, out_path: str | Path, world: Any = None) 
     ax_v.set_xlabel("time [s]")
     ax_v.set_ylabel("commanded velocity [m/s]")
     ax_ir = ax_v.twinx()
-    ax_ir.plot(t, [active_range(trace, i) for i in range(len(trace))], color="tab:green",
-               alpha=0.6, lw=1, label="IR ahead")
+    ax_ir.plot(
+        t,
+        [active_range(trace, i) for i in range(len(trace))],
+        color="tab:green",
+        alpha=0.6,
+        lw=1,
+        label="IR ahead",
+    )
     ax_ir.set_ylabel(f"IR range ahead [m] (nothing seen drawn at {INF_DRAWN_AT_M} m)")
     ax_ir.set_ylim(0, INF_DRAWN_AT_M + 0.1)
-    marks = {"estop": ("red", "e-stop"), "dock": ("purple", "dock"), "collision": ("black", "collision")}
+    marks = {
+        "estop": ("red", "e-stop"),
+        "dock": ("purple", "dock"),
+        "collision": ("black", "collision"),
+    }
     labelled: set[str] = set()
     for i, events in enumerate(trace["event"]):
         for event in events.split(";") if events else ():
             kind = event.split()[0]
             if kind in marks:
                 color, label = marks[kind]
-                ax_v.axvline(t[i], color=color, ls="--", lw=0.8,
-                             label=None if kind in labelled else label)
+                ax_v.axvline(
+                    t[i], color=color, ls="--", lw=0.8, label=None if kind in labelled else label
+                )
                 labelled.add(kind)
     lines = ax_v.get_legend_handles_labels()
     more = ax_ir.get_legend_handles_labels()
@@ -89,8 +98,9 @@ def plot_trace(trace_path: str | Path, out_path: str | Path, world: Any = None) 
         draw_world(ax_map, world)
     ax_map.plot(trace["x"], trace["y"], color="tab:blue", lw=1.2, label="odometry")
     if trace.has("true_x"):
-        ax_map.plot(trace["true_x"], trace["true_y"], color="tab:red", lw=0.8, ls="--",
-                    label="ground truth")
+        ax_map.plot(
+            trace["true_x"], trace["true_y"], color="tab:red", lw=0.8, ls="--", label="ground truth"
+        )
     ax_map.plot(trace["x"][0], trace["y"][0], "go", label="start")
     ax_map.plot(trace["x"][-1], trace["y"][-1], "ks", label="end")
     ax_map.set_aspect("equal", adjustable="datalim")

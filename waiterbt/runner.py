@@ -68,7 +68,9 @@ class Run:
         self.mission = mission
         self.options = options
         self.seed = mission.seed if options.seed is None else options.seed
-        self.duration_s = options.duration_s if options.duration_s is not None else mission.duration_s
+        self.duration_s = (
+            options.duration_s if options.duration_s is not None else mission.duration_s
+        )
         self.robot: RobotProfile = load_robot(options.robot or mission.robot_path)
         world_path = options.world or mission.world_path
         self.world: World | None = load_world(world_path) if world_path else None

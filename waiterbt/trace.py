@@ -96,7 +96,9 @@ def read_trace(path: str | Path) -> Trace:
                 try:
                     columns[name].append(float(value))
                 except (TypeError, ValueError):
-                    raise ValueError(f"{path}:{line}: column '{name}': bad number {value!r}") from None
+                    raise ValueError(
+                        f"{path}:{line}: column '{name}': bad number {value!r}"
+                    ) from None
     return Trace(columns)
 
 

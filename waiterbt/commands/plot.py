@@ -7,7 +7,9 @@ import argparse
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("trace", metavar="TRACE.csv", help="a trace written by 'waiterbt run --trace'")
+    parser.add_argument(
+        "trace", metavar="TRACE.csv", help="a trace written by 'waiterbt run --trace'"
+    )
     parser.add_argument("-o", "--output", required=True, metavar="FIG.png", help="image to write")
     parser.add_argument("--world", metavar="FILE", help="draw this world under the path")
 

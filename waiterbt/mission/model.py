@@ -8,7 +8,10 @@ from pathlib import Path
 from typing import Any
 
 from waiterbt.errors import Diagnostic, Mark
-from waiterbt.motion import Limits
+from waiterbt.motion import (
+    Limits,
+    SeedProfile,  # noqa: F401 - re-exported for missions
+)
 from waiterbt.registry import NodeType, ParamMarks
 
 
@@ -41,15 +44,6 @@ class NodeSpec:
             node = stack.pop()
             yield node
             stack.extend(reversed(node.children))
-
-
-@dataclass(frozen=True)
-class SeedProfile:
-    """The report's incremental S-curve (``profile: seed``, MOTION.md section 2)."""
-
-    step: float = 0.001  # m/s added to the velocity increment per update
-    accel_period_s: float = 0.05
-    decel_period_s: float = 0.5
 
 
 @dataclass(frozen=True)
