@@ -1,10 +1,8 @@
 import pytest
-from py_trees.common import Status
 
 from waiterbt.mission.build import build_node
 from waiterbt.nodes import LEAVES
 from waiterbt.registry import NodeType, Registry, default_registry, leaf_type
-from waiterbt.tree_context import BasicContext
 
 REQUIRED_LEAVES = {
     "random_direction", "accelerate", "cruise", "dock", "decelerate",
@@ -31,20 +29,6 @@ def test_leaf_declarations_are_complete(cls):
         assert word in t.doc, f"{t.name}: docstring must say {word}"
     for p in t.params:
         assert p.doc, f"{t.name}.{p.name} has no doc"
-
-
-@pytest.mark.parametrize("cls", LEAVES, ids=lambda c: c.TYPE)
-def test_leaf_stubs_fail_with_not_implemented(cls):
-    t = leaf_type(cls)
-    params = {p.name: (0.1 if p.required else p.default) for p in t.params}
-    node = t.factory(name="x", **params)
-    node.setup(context=BasicContext(namespace="/stub_test"))
-    try:
-        node.tick_once()
-        assert node.status == Status.FAILURE
-        assert "not implemented" in node.feedback_message
-    finally:
-        node.shutdown()
 
 
 def test_registry_rejects_duplicates_and_bad_names():

@@ -42,6 +42,10 @@ class MissionContext:
     )
     estops: int = 0
     docks: int = 0
+    #: set by an estop_guard in resume mode while it holds the robot; motion nodes wait
+    hold: bool = False
+    #: bumped when a hold is released, so motion nodes re-issue their intents
+    hold_generation: int = 0
     events: list[str] = field(default_factory=list)
     rng: random.Random = field(init=False)
     namespace: str = field(init=False)

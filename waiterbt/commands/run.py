@@ -70,8 +70,8 @@ def run(args: argparse.Namespace) -> int:
 def human_summary(s: dict[str, Any]) -> str:
     """A few lines for a person; the JSON summary has everything."""
     lines = [
-        f"{s['mission']}: {s['status']} after {s['sim_time_s']:.1f} s "
-        f"({s['ticks']} ticks, {s['wall_time_s']:.2f} s wall, driver {s['driver']}, seed {s['seed']})",
+        f"{s['mission']}: {s['status']} after {s['sim_time_s']:.1f} s ({s['ticks']} ticks, "
+        f"{s['wall_time_s']:.2f} s wall, driver {s['driver']}, seed {s['seed']})",
         f"  distance {s['distance_m']:.2f} m, peak speed {s['peak_speed']:.3f} m/s, "
         f"peak accel {s['peak_accel']:.3f} m/s², peak jerk {s['peak_jerk']:.3f} m/s³",
         f"  e-stops {s['estops']}, docks {s['docks']}, collisions {s['collisions']}, "

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
-from py_trees.common import Status
+from typing import Any
 
-from waiterbt.nodes.base import Leaf
+from py_trees.common import Access, Status
+
+from waiterbt.nodes.base import MotionLeaf, direction_of
 from waiterbt.schema import Param
 
 SPEED = Param(
@@ -18,7 +20,7 @@ SPEED = Param(
 )
 
 
-class Accelerate(Leaf):
+class Accelerate(MotionLeaf):
     """Accelerate to ``speed`` along a direction with the mission's S-curve (report 3.6).
 
     Reads: ``direction`` from the run's blackboard (written by ``random_direction``) unless
@@ -34,6 +36,13 @@ class Accelerate(Leaf):
     PARAMS = (
         SPEED,
         Param(
+            "velocity",
+            "vec2",
+            "m/s",
+            None,
+            "fixed velocity [vx, vy] instead of a direction and a speed (rhombus_seed)",
+        ),
+        Param(
             "direction",
             "int",
             default=None,
@@ -43,10 +52,38 @@ class Accelerate(Leaf):
         ),
     )
 
-    def __init__(self, name: str, speed: float | None, direction: int | None):
+    def __init__(
+        self,
+        name: str,
+        speed: float | None,
+        velocity: tuple[float, float] | None,
+        direction: int | None,
+    ):
         super().__init__(name)
         self.speed = speed  # m/s; None: the mission's limits.speed
+        self.velocity = velocity  # m/s; overrides direction and speed
         self.direction = direction
+        self.target: tuple[float, float] | None = None
 
-    def update(self) -> Status:
-        return self.not_implemented()
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        self.blackboard.register_key("direction", access=Access.READ)
+
+    def command(self) -> None:
+        self.target = None
+        if self.velocity is not None:
+            self.target = self.velocity
+        else:
+            n = self.direction or direction_of(self.blackboard)
+            if n is None:
+                return
+            ux, uy = self.run.unit_vector(n)
+            speed = self.speed if self.speed is not None else self.run.engine.limits.speed
+            self.target = (ux * speed, uy * speed)
+        self.run.engine.velocity(*self.target)
+
+    def progress(self) -> Status:
+        if self.target is None:
+            self.feedback_message = "no direction chosen (put random_direction before me)"
+            return Status.FAILURE
+        return Status.SUCCESS if self.run.engine.reached else Status.RUNNING

@@ -53,8 +53,44 @@ class Leaf(py_trees.behaviour.Behaviour):
             self.blackboard.unregister(clear=False)
             self.blackboard = None
 
-    def not_implemented(self) -> Status:
-        """FAILURE with a feedback message: the behaviour is written in issue 5."""
-        self.feedback_message = f"'{self.TYPE}' is not implemented yet (issue 5)"
-        self.logger.warning(self.feedback_message)
-        return Status.FAILURE
+
+class MotionLeaf(Leaf):
+    """A leaf that sets an intent on the run's motion engine (accelerate, cruise, move ...).
+
+    ``command()`` sets the intent; it is called when the node starts and again when an
+    ``estop_guard`` in ``resume`` mode releases a hold (the way is clear again), so a route
+    leg resumes towards the same target. While a hold is on, the node returns RUNNING and
+    leaves the engine to the guard. ``progress()`` says how the motion is going.
+    """
+
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        self.run = self.context  # the runner's MissionContext: engine, observation, counters
+        self._generation = 0
+
+    def initialise(self) -> None:
+        self._generation = self.run.hold_generation
+        if not self.run.hold:
+            self.command()
+
+    def update(self) -> Status:
+        if self.run.hold:
+            return Status.RUNNING
+        if self._generation != self.run.hold_generation:
+            self._generation = self.run.hold_generation
+            self.command()
+        return self.progress()
+
+    def command(self) -> None:
+        """Set this node's intent on ``self.run.engine``."""
+
+    def progress(self) -> Status:
+        """RUNNING, SUCCESS or FAILURE, once the intent is set."""
+        return Status.RUNNING
+
+
+def direction_of(blackboard: py_trees.blackboard.Client) -> int | None:
+    """The run's chosen direction (1..8) from the blackboard, or None if none was chosen."""
+    if blackboard.exists("direction"):
+        return blackboard.get("direction")
+    return None

@@ -2,14 +2,17 @@
 
 from __future__ import annotations
 
-from py_trees.common import Status
+import math
+from typing import Any
+
+from py_trees.common import Access, Status
 
 from waiterbt.nodes.accelerate import SPEED
-from waiterbt.nodes.base import Leaf
+from waiterbt.nodes.base import MotionLeaf, direction_of
 from waiterbt.schema import Param
 
 
-class Cruise(Leaf):
+class Cruise(MotionLeaf):
     """Keep the current velocity until it is time to dock (report 3.7).
 
     Reads: the IR ranges covering the direction of motion (latest observation), the robot's
@@ -42,6 +45,51 @@ class Cruise(Leaf):
         self.dock_range_m = dock_range
         self.dock_radius_m = dock_radius
         self.speed = speed  # m/s; None: keep the current speed
+        self.direction: int | None = None
+        self.ignored_goals: set[int] = set()
 
-    def update(self) -> Status:
-        return self.not_implemented()
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        self.blackboard.register_key("direction", access=Access.READ)
+
+    def initialise(self) -> None:
+        self.direction = direction_of(self.blackboard)
+        # a goal the robot starts next to (it just served there) does not stop it again
+        x, y = self.run.pose()
+        self.ignored_goals = {
+            i
+            for i, (gx, gy) in enumerate(self.run.goals)
+            if math.hypot(gx - x, gy - y) < self.dock_radius_m
+        }
+        super().initialise()
+
+    def command(self) -> None:
+        vx, vy = self.run.motion.velocity
+        if self.speed is not None:
+            if self.direction is not None:
+                ux, uy = self.run.unit_vector(self.direction)
+            else:
+                norm = math.hypot(vx, vy) or 1.0
+                ux, uy = vx / norm, vy / norm
+            vx, vy = ux * self.speed, uy * self.speed
+        self.run.engine.velocity(vx, vy)
+
+    def progress(self) -> Status:
+        vx, vy = self.run.motion.velocity
+        if math.hypot(vx, vy) < 1e-9 and self.direction is None:
+            self.feedback_message = "not moving and no direction chosen"
+            return Status.FAILURE
+        if self.direction is not None:
+            ahead = self.run.range_for_direction(self.direction)
+        else:
+            ahead = self.run.range_ahead(self.run.sensors_for_heading(vx, vy))
+        if ahead < self.dock_range_m:  # NaN (no data) never triggers a dock; the guard sees it
+            self.feedback_message = f"obstacle at {ahead:.2f} m"
+            return Status.SUCCESS
+        x, y = self.run.pose()
+        for i, (gx, gy) in enumerate(self.run.goals):
+            if i not in self.ignored_goals and math.hypot(gx - x, gy - y) < self.dock_radius_m:
+                self.feedback_message = f"goal {i} reached"
+                self.run.emit(f"goal {i}")
+                return Status.SUCCESS
+        return Status.RUNNING

@@ -2,21 +2,25 @@
 
 from __future__ import annotations
 
+import math
+
 from py_trees.common import Status
 
-from waiterbt.nodes.base import Leaf
+from waiterbt.motion import stopping_distance
+from waiterbt.nodes.base import MotionLeaf
 from waiterbt.schema import Param
 
 
-class Dock(Leaf):
+class Dock(MotionLeaf):
     """Stop smoothly at a table or guest and count a dock (report 3.8).
 
     Reads: the motion engine's state and, with ``stop_at``, the range ahead. Commands: a
     smooth stop with the mission's limits; with ``stop_at``, a position target planned to
     end ``stop_at`` metres from the obstacle ahead. Counts one dock for the summary.
 
-    RUNNING while the robot slows down; SUCCESS when it is at rest; FAILURE if the planned
-    stop point cannot be reached without exceeding the mission's limits.
+    RUNNING while the robot slows down; SUCCESS when it is at rest; never FAILURE. When the
+    obstacle is too close for a stop ``stop_at`` from it within the mission's limits, it
+    stops as soon as those limits allow (and the trace says ``dock short``).
     """
 
     TYPE = "dock"
@@ -37,11 +41,33 @@ class Dock(Leaf):
         super().__init__(name)
         self.stop_at_m = stop_at
 
-    def update(self) -> Status:
-        return self.not_implemented()
+    def command(self) -> None:
+        engine, run = self.run.engine, self.run
+        vx, vy = run.motion.velocity
+        speed = math.hypot(vx, vy)
+        if self.stop_at_m is None or speed < 1e-9:
+            engine.stop("smooth")
+            return
+        ahead = run.range_ahead(run.sensors_for_heading(vx, vy))
+        room = ahead - self.stop_at_m
+        limits = engine.limits
+        if not math.isfinite(room) or room < stopping_distance(speed, limits.accel, limits.jerk):
+            if math.isfinite(room):
+                run.emit("dock short")
+            engine.stop("smooth")
+            return
+        x, y = run.motion.position
+        engine.move_to(x + vx / speed * room, y + vy / speed * room)
+
+    def progress(self) -> Status:
+        if self.run.engine.reached and not self.run.moving():
+            self.run.docks += 1
+            self.run.emit("dock")
+            return Status.SUCCESS
+        return Status.RUNNING
 
 
-class Decelerate(Leaf):
+class Decelerate(MotionLeaf):
     """Stop smoothly with the mission's limits; not counted as a dock.
 
     Reads: the motion engine's state. Commands: a smooth stop (mission limits).
@@ -52,5 +78,10 @@ class Decelerate(Leaf):
     SUMMARY = "smooth stop with the mission's limits (not counted as a dock)"
     PARAMS = ()
 
-    def update(self) -> Status:
-        return self.not_implemented()
+    def command(self) -> None:
+        self.run.engine.stop("smooth")
+
+    def progress(self) -> Status:
+        if self.run.engine.reached and not self.run.moving():
+            return Status.SUCCESS
+        return Status.RUNNING

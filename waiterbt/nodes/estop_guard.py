@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from py_trees.common import Status
@@ -16,16 +17,22 @@ class EstopGuard(Leaf):
     """Stop the robot when something is closer than ``range`` in the direction of motion.
 
     Place it first in a (reactive) ``selector`` so it is checked on every tick (report 3.9).
-    Reads: the IR ranges covering the commanded direction of motion (latest observation;
-    NaN is "no data" and counts as blocked while moving) and the motion engine's state.
-    Commands: when triggered, a stop -- ``emergency`` (the mission's emergency limits,
-    jerk-limited) or ``hard`` (velocity to zero in one step, the report's e-stop); counts one
-    e-stop for the summary.
+    Reads: the IR ranges of the two sensors nearest the commanded direction of motion (latest
+    observation; ``-inf``, too close to measure, counts as 0 m; if both have no data (NaN)
+    while moving, that counts as blocked) and the motion engine's state. Commands, when
+    triggered: a stop -- ``emergency`` (the mission's emergency limits, jerk-limited) or
+    ``hard`` (velocity to zero in one step, the report's e-stop); counts one e-stop.
 
-    FAILURE while the way is clear (the selector goes on to its next child). RUNNING from
-    the trigger until the robot is at rest. Then, in ``restart`` mode, SUCCESS (the
-    enclosing loop starts over at random_direction); in ``resume`` mode it keeps the robot
-    stopped (RUNNING) until the way has been clear for ``clear_for`` s, then FAILURE again.
+    ``restart`` mode (the cocktail roam): FAILURE while the way is clear or the robot stands
+    still, so the selector goes on to its next child; RUNNING from the trigger until the robot
+    is at rest (the selector stops the branch below it); then SUCCESS, and the enclosing
+    ``repeat`` starts the roam over with a new direction.
+
+    ``resume`` mode (routes): always FAILURE, so the route below keeps its place. On a trigger
+    it stops the robot and puts the run on hold: motion nodes then wait (RUNNING) instead of
+    commanding. Once the robot is at rest and the way in the held direction has been clear
+    for ``clear_for`` seconds, it releases the hold and the interrupted leg resumes towards
+    the same target.
     """
 
     TYPE = "estop_guard"
@@ -75,6 +82,53 @@ class EstopGuard(Leaf):
         self.mode = mode
         self.stop_kind = stop
         self.clear_for_s = clear_for
+        self.stopping = False
+        self.held_heading = (0.0, 0.0)
+        self.clear_since: float | None = None
+
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        self.run = self.context
+
+    def blocked(self, vx: float, vy: float) -> bool:
+        ahead = self.run.range_ahead(self.run.sensors_for_heading(vx, vy))
+        return math.isnan(ahead) or ahead < self.range_m
+
+    def trigger(self) -> None:
+        self.run.engine.stop(self.stop_kind)
+        self.run.estops += 1
+        self.run.emit("estop")
+        self.feedback_message = "e-stop"
 
     def update(self) -> Status:
-        return self.not_implemented()
+        run = self.run
+        if self.mode == "resume":
+            return self._resume()
+        if self.stopping:
+            if run.moving():
+                return Status.RUNNING
+            self.stopping = False
+            return Status.SUCCESS
+        if run.moving() and self.blocked(*run.motion.velocity):
+            self.trigger()
+            self.stopping = True
+            return Status.RUNNING
+        return Status.FAILURE
+
+    def _resume(self) -> Status:
+        run = self.run
+        if run.hold:
+            if run.moving() or self.blocked(*self.held_heading):
+                self.clear_since = None
+            elif self.clear_since is None:
+                self.clear_since = run.clock.now()
+            elif run.clock.now() - self.clear_since >= self.clear_for_s - 1e-9:
+                run.hold = False
+                run.hold_generation += 1
+                run.emit("resume")
+        elif run.moving() and self.blocked(*run.motion.velocity):
+            self.held_heading = run.motion.velocity
+            self.trigger()
+            run.hold = True
+            self.clear_since = None
+        return Status.FAILURE

@@ -2,18 +2,19 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from typing import Any
 
 from py_trees.common import Status
 
 from waiterbt.errors import Diagnostics
 from waiterbt.nodes.accelerate import SPEED
-from waiterbt.nodes.base import Leaf
+from waiterbt.nodes.base import MotionLeaf
 from waiterbt.registry import ParamMarks
 from waiterbt.schema import Param
 
 
-class Move(Leaf):
+class Move(MotionLeaf):
     """Move by ``[dx, dy]`` or to ``[x, y]`` and stop exactly there (rhombus legs, 3.4).
 
     Reads: the robot's position at the start (odometry) and the motion engine's state.
@@ -50,6 +51,30 @@ class Move(Leaf):
         self.by_m = by
         self.to_m = to
         self.speed = speed  # m/s; None: the mission's limits.speed
+        self.target: tuple[float, float] | None = None
+        self.saved_limits = None
 
-    def update(self) -> Status:
-        return self.not_implemented()
+    def initialise(self) -> None:
+        if self.to_m is not None:
+            self.target = self.to_m
+        else:
+            x, y = self.run.motion.position
+            self.target = (x + self.by_m[0], y + self.by_m[1])
+        super().initialise()
+
+    def command(self) -> None:
+        engine = self.run.engine
+        if self.speed is not None and self.saved_limits is None:
+            self.saved_limits = engine.limits
+            engine.limits = replace(engine.limits, speed=self.speed)
+        engine.move_to(*self.target)
+
+    def progress(self) -> Status:
+        if self.run.engine.reached and not self.run.moving():
+            return Status.SUCCESS
+        return Status.RUNNING
+
+    def terminate(self, new_status: Status) -> None:
+        if self.saved_limits is not None:  # the leg's own speed ends with the leg
+            self.run.engine.limits = self.saved_limits
+            self.saved_limits = None

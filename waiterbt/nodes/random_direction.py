@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
-from py_trees.common import Status
+import math
+from typing import Any
+
+from py_trees.common import Access, Status
 
 from waiterbt.nodes.base import Leaf
 from waiterbt.schema import Param
@@ -21,8 +24,10 @@ class RandomDirection(Leaf):
     ``samples`` readings of the drawn direction. A direction is accepted when its averaged
     range exceeds ``clear_range`` (inf counts as free, NaN never does) -> SUCCESS. A blocked
     direction is drawn again (``fallback: redraw``) or replaced by forward, direction 3
-    (``fallback: forward``, the report's behaviour). FAILURE when ``max_draws`` draws were
-    all blocked.
+    (``fallback: forward``, the report's behaviour: it then relied on the e-stop). With
+    ``max_draws: 0`` (the default) it keeps drawing while everything is blocked -- a waiter
+    hemmed in by guests waits for a way to open; otherwise FAILURE after ``max_draws``
+    blocked draws.
     """
 
     TYPE = "random_direction"
@@ -53,7 +58,7 @@ class RandomDirection(Leaf):
             choices=("redraw", "forward"),
             doc="on a blocked draw: draw again, or go forward (the report)",
         ),
-        Param("max_draws", "int", default=16, min=1, doc="draws before FAILURE"),
+        Param("max_draws", "int", default=0, min=0, doc="blocked draws before FAILURE (0: never)"),
     )
 
     def __init__(
@@ -73,6 +78,48 @@ class RandomDirection(Leaf):
         self.sensors = sensors
         self.fallback = fallback
         self.max_draws = max_draws
+        self.warmup_left = warmup
+        self.drawn = 0  # the direction being sampled, 1..8
+        self.readings: list[float] = []
+        self.blocked_draws = 0
+
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        self.run = self.context
+        self.warmup_left = self.warmup_ticks  # once per run, not per loop
+        self.blackboard.register_key("direction", access=Access.WRITE)
+
+    def initialise(self) -> None:
+        self.blocked_draws = 0
+        self._draw()
+
+    def _draw(self) -> None:
+        self.drawn = self.run.rng.randint(1, 8)
+        self.readings = []
 
     def update(self) -> Status:
-        return self.not_implemented()
+        if self.warmup_left > 0:
+            self.warmup_left -= 1
+            self.feedback_message = "IR warming up"
+            return Status.RUNNING
+        self.readings.append(self.run.range_for_direction(self.drawn, self.sensors == "report"))
+        if len(self.readings) < self.samples:
+            return Status.RUNNING
+        usable = [r for r in self.readings if not math.isnan(r)]
+        mean = sum(usable) / len(usable) if usable else math.nan
+        if mean > self.clear_range_m:
+            return self._choose(self.drawn)
+        if self.fallback == "forward":
+            return self._choose(3)
+        self.blocked_draws += 1
+        if self.max_draws and self.blocked_draws >= self.max_draws:
+            self.feedback_message = f"{self.blocked_draws} draws, every one blocked"
+            return Status.FAILURE
+        self._draw()
+        return Status.RUNNING
+
+    def _choose(self, n: int) -> Status:
+        self.blackboard.direction = n
+        self.run.emit(f"direction {n}")
+        self.feedback_message = f"direction {n}"
+        return Status.SUCCESS

@@ -23,6 +23,13 @@ class Serve(Leaf):
     def __init__(self, name: str, seconds: float):
         super().__init__(name)
         self.seconds = seconds
+        self.started_s = 0.0
+
+    def initialise(self) -> None:
+        self.started_s = self.context.clock.now()
+        self.context.engine.stop("smooth")
 
     def update(self) -> Status:
-        return self.not_implemented()
+        if self.context.clock.now() - self.started_s >= self.seconds - 1e-9:
+            return Status.SUCCESS
+        return Status.RUNNING

@@ -22,6 +22,12 @@ class Wait(Leaf):
     def __init__(self, name: str, seconds: float):
         super().__init__(name)
         self.seconds = seconds
+        self.started_s = 0.0
+
+    def initialise(self) -> None:
+        self.started_s = self.context.clock.now()
 
     def update(self) -> Status:
-        return self.not_implemented()
+        if self.context.clock.now() - self.started_s >= self.seconds - 1e-9:
+            return Status.SUCCESS
+        return Status.RUNNING
