@@ -106,10 +106,13 @@ def _placement(tree: NodeSpec, diags: Diagnostics) -> None:
         stack.extend((child, node) for child in node.children)
         if node.type != "estop_guard":
             continue
-        if parent is None or parent.type != "selector" or parent.children[0] is not node:
+        # restart/resume guards sit first in a reactive selector; abort guards first in a
+        # reactive sequence (they return SUCCESS while the way is clear)
+        wanted = "reactive_sequence" if node.params.get("mode") == "abort" else "selector"
+        if parent is None or parent.type != wanted or parent.children[0] is not node:
             diags.warning(
                 node.mark,
-                f"'{node.name}' is not the first child of a (reactive) selector, so it is not"
+                f"'{node.name}' is not the first child of a (reactive) {wanted}, so it is not"
                 " checked on every tick",
-                "selector: [estop_guard: {...}, sequence: [...]]",
+                f"{wanted}: [estop_guard: {{...}}, sequence: [...]]",
             )

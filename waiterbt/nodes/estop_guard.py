@@ -28,6 +28,11 @@ class EstopGuard(Leaf):
     is at rest (the selector stops the branch below it); then SUCCESS, and the enclosing
     ``repeat`` starts the roam over with a new direction.
 
+    ``abort`` mode (one attempt, as the report's set-up 1 runs): a condition for the first
+    place of a ``reactive_sequence`` -- SUCCESS while the way is clear or the robot stands
+    still, RUNNING from the trigger until at rest (the sequence stops the branch after it),
+    then FAILURE, so an enclosing ``retry`` makes a new attempt with a new direction.
+
     ``resume`` mode (routes): always FAILURE, so the route below keeps its place. On a trigger
     it stops the robot and puts the run on hold: motion nodes then wait (RUNNING) instead of
     commanding. Once the robot is at rest and the way in the held direction has been clear
@@ -51,8 +56,8 @@ class EstopGuard(Leaf):
             "mode",
             "choice",
             default="restart",
-            choices=("restart", "resume"),
-            doc="after the stop: SUCCESS (start over), or wait for a clear way",
+            choices=("restart", "resume", "abort"),
+            doc="after the stop: SUCCESS (start over), wait for a clear way, or FAILURE",
         ),
         Param(
             "stop",
@@ -104,16 +109,17 @@ class EstopGuard(Leaf):
         run = self.run
         if self.mode == "resume":
             return self._resume()
+        abort = self.mode == "abort"
         if self.stopping:
             if run.moving():
                 return Status.RUNNING
             self.stopping = False
-            return Status.SUCCESS
+            return Status.FAILURE if abort else Status.SUCCESS
         if run.moving() and self.blocked(*run.motion.velocity):
             self.trigger()
             self.stopping = True
             return Status.RUNNING
-        return Status.FAILURE
+        return Status.SUCCESS if abort else Status.FAILURE
 
     def _resume(self) -> Status:
         run = self.run
