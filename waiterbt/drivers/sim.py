@@ -1,0 +1,205 @@
+"""The simulator: the embedded default driver, and what every test and benchmark runs on.
+
+:class:`SimDriver` implements :class:`~waiterbt.drivers.base.Driver` over a
+:class:`~waiterbt.sim.world.World`: the omni base with wheel limits and motor lag
+(:mod:`waiterbt.sim.base`), the glass's slosh (:mod:`waiterbt.slosh`), the IR array
+(:mod:`waiterbt.sim.raycast`), polite guests (:mod:`waiterbt.sim.guests`) and collisions.
+
+- ``read()`` returns the IR ranges at the robot's true place (noise, dropouts, range limits)
+  and the odometry pose and velocity, in the start frame (the robot starts at (0, 0)).
+- ``command(vx, vy)`` sets the body velocity in m/s, held until the next command.
+- ``advance(dt_s)`` moves the simulated clock on by ``dt_s``: the base, the liquid and the
+  guests. There is no wall clock anywhere. When the robot's disc would touch a wall, an
+  object or a guest, it stops at the contact (velocity to zero) and a collision is counted
+  once per contact.
+- ``truth()`` is the ground truth, also in the start frame; ``origin`` is the start's world
+  position, to draw a run on the world's map.
+
+Everything random (IR noise, dropouts, guests, odometry slip) comes from its own stream
+spawned from ``SeedSequence(seed)``: the same world, robot, seed and calls give the same
+observations and truth, bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from waiterbt.drivers.base import Driver, Observation, Truth
+from waiterbt.errors import Diagnostics, DriverError
+from waiterbt.robot import RobotProfile
+from waiterbt.sim.base import OmniBase
+from waiterbt.sim.geometry import ClearanceField, build_scene
+from waiterbt.sim.guests import Crowd
+from waiterbt.sim.raycast import IRArray, disc_gap, sweep_disc
+from waiterbt.sim.world import EMPTY, World, check_start
+from waiterbt.slosh import Glass
+
+_BLOCK = 512  # random numbers are drawn this many ticks at a time
+_BACK_OFF_M = 1e-6  # a stopped robot rests this far short of the contact
+
+
+class SimDriver(Driver):
+    """A simulated robot in a simulated world (see the module docstring)."""
+
+    name = "sim"
+
+    def __init__(self, robot: RobotProfile, world: World, seed: int):
+        self.robot = robot
+        self.world = world
+        self.seed = seed
+        self.origin = world.start
+        ir_seq, drop_seq, guest_seq, slip_seq = np.random.SeedSequence(seed).spawn(4)
+        self._rng_noise = np.random.default_rng(ir_seq)
+        self._rng_drop = np.random.default_rng(drop_seq)
+        self._rng_slip = np.random.default_rng(slip_seq)
+        self.scene = build_scene(world)
+        self.field = ClearanceField(world, cap_m=max(robot.radius_m, 0.3) + 0.3)
+        self.glass = Glass.from_config(robot.glass)
+        self.base = OmniBase(robot.wheels, robot.sim.motor_lag_s, self.glass, world.start)
+        self.ir = IRArray(robot.ir, robot.radius_m, self.scene)
+        self.crowd = Crowd(world.guests, self.field, np.random.default_rng(guest_seq))
+        self.t = 0.0
+        self.odometry = [0.0, 0.0]
+        self.odometry_velocity = (0.0, 0.0)
+        self.collisions = 0
+        self.distance_m = 0.0
+        self.peak_rise_m = 0.0
+        self._over_rim = False
+        self._touching = False
+        self._events: list[str] = []
+        self._closed = False
+        self._noise = np.zeros((0, 8))
+        self._lost = np.zeros((0, 8), dtype=bool)
+        self._draw = 0
+        slip = robot.sim.odometry_slip
+        self._slip = slip
+        if slip > 0:
+            base = self.base
+            self._odo_in = base.inverse[:, :2]  # body displacement -> wheel angles
+            self._odo_out = base.forward[:2, :]  # wheel angles -> body displacement
+
+    @classmethod
+    def open(cls, robot: RobotProfile, world: World | None, seed: int) -> SimDriver:
+        """Build the world for ``robot`` (an empty, unbounded world when ``world`` is None).
+
+        Raises :class:`~waiterbt.errors.InvalidFile` (at the world's ``start``) when the
+        robot's disc does not fit at its start.
+        """
+        world = EMPTY if world is None else world
+        diags = Diagnostics()
+        check_start(world, robot.radius_m, diags)
+        diags.raise_if_errors()
+        return cls(robot, world, int(seed))
+
+    def _check_open(self) -> None:
+        if self._closed:
+            raise DriverError("simulator", None, "used after close()")
+
+    def read(self) -> Observation:
+        """The IR ranges at the true position and the odometry, at the simulated time."""
+        self._check_open()
+        if self._draw >= len(self._noise):
+            ir = self.robot.ir
+            shape = (_BLOCK, self.ir.sensors)
+            self._noise = self._rng_noise.standard_normal(shape) * ir.noise_sigma_m
+            self._lost = self._rng_drop.random(shape) < ir.dropout_prob
+            self._draw = 0
+        k = self._draw
+        self._draw += 1
+        x, y = self.base.position
+        crowd = self.crowd
+        true_m = self.ir.true_ranges(x, y, crowd.pos, crowd.radius)
+        ranges = self.ir.measure(true_m, self._noise[k], self._lost[k])
+        return Observation(self.t, ranges, tuple(self.odometry), self.odometry_velocity)
+
+    def command(self, vx: float, vy: float) -> None:
+        """Command the body velocity (m/s) until the next command."""
+        self._check_open()
+        if not (math.isfinite(vx) and math.isfinite(vy)):
+            raise DriverError("simulator", None, f"command ({vx}, {vy}) is not a finite velocity")
+        self.base.command(float(vx), float(vy))
+
+    def advance(self, dt_s: float) -> None:
+        """Let ``dt_s`` simulated seconds pass: robot, liquid, collisions, guests."""
+        self._check_open()
+        if not (dt_s > 0 and math.isfinite(dt_s)):
+            raise ValueError(f"advance() needs a positive time step, got {dt_s!r}")
+        self._events = []
+        base, crowd, radius = self.base, self.crowd, self.robot.radius_m
+        p0 = base.position
+        peak = base.advance(dt_s)
+        p1 = base.position
+        step = math.hypot(p1[0] - p0[0], p1[1] - p0[1])
+        hit = False
+        if step > 0 and self._near(p1, radius + step):
+            travel = sweep_disc(p0, p1, radius, self.scene, crowd.pos, crowd.radius)
+            if travel is not None:
+                hit = True
+                along = max(travel - _BACK_OFF_M, 0.0) / step
+                p1 = (p0[0] + along * (p1[0] - p0[0]), p0[1] + along * (p1[1] - p0[1]))
+                base.x[0] = p1
+                base.halt()
+                step = math.hypot(p1[0] - p0[0], p1[1] - p0[1])
+        if hit and not self._touching:
+            self.collisions += 1
+            self._events.append("collision")
+        if self._touching and not hit:
+            self._touching = disc_gap(p1, radius, self.scene, crowd.pos, crowd.radius) < 1e-3
+        else:
+            self._touching = hit
+        self.distance_m += step
+        self._odometry(p0, p1, dt_s)
+        self.peak_rise_m = max(self.peak_rise_m, peak, base.rise_m)
+        over = max(peak, base.rise_m) > self.glass.freeboard_m
+        if over and not self._over_rim:
+            self._events.append("spill")
+        self._over_rim = over
+        crowd.step(dt_s, p1, radius)
+        self.t += dt_s
+
+    def _near(self, p: tuple[float, float], reach_m: float) -> bool:
+        """Could the disc reaching ``reach_m`` around ``p`` touch anything?"""
+        if self.field.at(p[0], p[1]) <= reach_m + self.field.error_m:
+            return True
+        crowd = self.crowd
+        if len(crowd.radius):
+            rel = crowd.pos - p
+            gap = np.einsum("gj,gj->g", rel, rel) - (crowd.radius + reach_m) ** 2
+            return bool(gap.min() <= 0)
+        return False
+
+    def _odometry(self, p0: tuple[float, float], p1: tuple[float, float], dt_s: float) -> None:
+        """Dead reckoning from the wheels; with slip, each wheel's turn is off by a random
+        relative error (``robot.sim.odometry_slip``)."""
+        dx, dy = p1[0] - p0[0], p1[1] - p0[1]
+        vx, vy = self.base.velocity
+        if self._slip > 0:
+            factors = 1.0 + self._slip * self._rng_slip.standard_normal(3)
+            dx, dy = self._odo_out @ (factors * (self._odo_in @ (dx, dy)))
+            vx, vy = self._odo_out @ (factors * (self._odo_in @ (vx, vy)))
+        self.odometry[0] += float(dx)
+        self.odometry[1] += float(dy)
+        self.odometry_velocity = (float(vx), float(vy))
+
+    def truth(self) -> Truth:
+        """Ground truth in the start frame; ``events`` are those of the last ``advance()``."""
+        x, y = self.base.position
+        freeboard = self.glass.freeboard_m
+        return Truth(
+            x=x - self.origin[0],
+            y=y - self.origin[1],
+            slosh_ratio=self.base.rise_m / freeboard,
+            slosh_peak_ratio=self.peak_rise_m / freeboard,
+            spilled=self.peak_rise_m > freeboard,
+            collisions=self.collisions,
+            distance_m=self.distance_m,
+            events=list(self._events),
+        )
+
+    def close(self) -> None:
+        """Stop the simulated robot; later calls raise. Safe to call twice."""
+        if not self._closed:
+            self.base.command(0.0, 0.0)
+        self._closed = True

@@ -1,0 +1,124 @@
+"""The simulated omni base: wheel limits, motor lag, the true motion and the glass on it.
+
+A command (vx, vy) in m/s goes to wheel speeds (:func:`waiterbt.kinematics.inverse_matrix`),
+is scaled so no wheel exceeds its limit (:func:`waiterbt.kinematics.saturate`, direction
+kept), and the wheels follow it with a first-order lag of time constant ``tau``. All wheels
+share ``tau``, so the body velocity follows the saturated command with the same lag. Per axis
+the state is ``[p, v, eta, eta']``: position, velocity and the glass's first slosh mode
+(:mod:`waiterbt.slosh`) driven by the true acceleration ``(u - v) / tau``. That system is
+linear with the command held over a tick, so each tick is one exact matrix step
+(:func:`waiterbt.sim.lti.zoh`), and the rise is also evaluated at sub-samples no more than
+``sample_s`` apart to catch its peak between ticks.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from waiterbt.kinematics import forward_matrix, inverse_matrix, saturate
+from waiterbt.robot import WheelConfig
+from waiterbt.sim.lti import zoh
+from waiterbt.slosh import Glass
+
+
+class OmniBase:
+    """True motion of the base and of the liquid in its glass (world frame, SI units)."""
+
+    def __init__(
+        self,
+        wheels: WheelConfig,
+        lag_s: float,
+        glass: Glass,
+        start: tuple[float, float] = (0.0, 0.0),
+        sample_s: float = 0.004,
+    ):
+        self.glass = glass
+        self.lag_s = lag_s
+        self.sample_s = sample_s
+        self.wheel_limit = wheels.max_speed_rad_s
+        self.inverse = inverse_matrix(wheels.angles_rad, wheels.radius_m, wheels.base_m)
+        self.forward = forward_matrix(wheels.angles_rad, wheels.radius_m, wheels.base_m)
+        self.x = np.zeros((4, 2))  # rows p, v, eta, eta'; columns: axes x, y
+        self.x[0] = start
+        self.u = np.zeros(2)  # saturated commanded body velocity, m/s
+        self.rise_m = 0.0
+        w, z, k = glass.omega1, glass.damping, glass.gain
+        if lag_s > 0:
+            self._a = np.array(
+                [
+                    [0.0, 1.0, 0.0, 0.0],
+                    [0.0, -1.0 / lag_s, 0.0, 0.0],
+                    [0.0, 0.0, 0.0, 1.0],
+                    [0.0, k / lag_s, -w * w, -2.0 * z * w],
+                ]
+            )
+            self._b = np.array([[0.0], [1.0 / lag_s], [0.0], [-k / lag_s]])
+            static = glass.static_gain / lag_s  # rise = eta - static * (u - v)
+            self._rise = np.array([0.0, static, 1.0, 0.0])
+            self._rise_u = -static
+        else:
+            self._a = np.array(
+                [[0, 1.0, 0, 0], [0, 0, 0, 0], [0, 0, 0, 1.0], [0, 0, -w * w, -2.0 * z * w]]
+            )
+            self._b = np.zeros((4, 1))
+            self._rise = np.array([0.0, 0.0, 1.0, 0.0])
+            self._rise_u = 0.0
+        self._maps: dict[float, tuple[np.ndarray, np.ndarray, int]] = {}
+
+    @property
+    def position(self) -> tuple[float, float]:
+        return (float(self.x[0, 0]), float(self.x[0, 1]))
+
+    @property
+    def velocity(self) -> tuple[float, float]:
+        return (float(self.x[1, 0]), float(self.x[1, 1]))
+
+    def wheel_speeds(self, vx: float, vy: float) -> np.ndarray:
+        """Wheel speeds in rad/s for a body velocity (no rotation)."""
+        return self.inverse @ np.array([vx, vy, 0.0])
+
+    def command(self, vx: float, vy: float) -> None:
+        """Set the commanded body velocity (m/s), scaled down if a wheel would exceed its
+        limit. With no motor lag the velocity changes at once, kicking the liquid."""
+        wheels, _ = saturate(self.wheel_speeds(vx, vy), self.wheel_limit)
+        self.u = (self.forward @ wheels)[:2]
+        if self.lag_s == 0:
+            self._kick(self.u - self.x[1])
+            self.x[1] = self.u
+
+    def _kick(self, dv: np.ndarray) -> None:
+        """An instant velocity change ``dv`` (m/s) is an acceleration impulse on the liquid."""
+        self.x[3] -= self.glass.gain * dv
+
+    def halt(self) -> None:
+        """Stop dead (a collision): velocity to zero at once, and the liquid feels it."""
+        self._kick(-self.x[1])
+        self.x[1] = 0.0
+
+    def _map(self, dt_s: float) -> tuple[np.ndarray, np.ndarray, int]:
+        """Rows 0..3: the state after ``dt_s``; rows 4..: the rise at each sub-sample."""
+        maps = self._maps.get(dt_s)
+        if maps is None:
+            n = max(1, math.ceil(dt_s / self.sample_s - 1e-9))
+            phi, gamma = zoh(self._a, self._b, dt_s / n)
+            rows_x, rows_u = [], []
+            p, g = np.eye(4), np.zeros((4, 1))
+            for _ in range(n):
+                p, g = phi @ p, phi @ g + gamma
+                rows_x.append(self._rise @ p)
+                rows_u.append(float(self._rise @ g[:, 0]) + self._rise_u)
+            stack_x = np.vstack([p, np.array(rows_x)])
+            stack_u = np.concatenate([g[:, 0], rows_u])
+            maps = self._maps[dt_s] = (stack_x, stack_u, n)
+        return maps
+
+    def advance(self, dt_s: float) -> float:
+        """Integrate ``dt_s`` seconds; return the largest rise (m) during the interval."""
+        stack_x, stack_u, _ = self._map(dt_s)
+        out = stack_x @ self.x + stack_u[:, None] * self.u
+        self.x = out[:4]
+        rise2 = np.einsum("kj,kj->k", out[4:], out[4:])
+        self.rise_m = math.sqrt(float(rise2[-1]))
+        return math.sqrt(float(rise2.max()))

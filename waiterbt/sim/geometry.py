@@ -1,0 +1,159 @@
+"""Static geometry of a world as NumPy arrays, built once when a world is opened.
+
+- segments (walls and box edges) and discs (tables), each with a ``black`` flag;
+- a clearance field: on a square grid, the distance from each cell centre to the nearest
+  static solid (0 inside a box or table and outside the room), capped at ``cap_m``. Guests
+  use it to stay off the furniture, and the robot's collision test uses it to skip the exact
+  sweep when nothing is near.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from waiterbt.sim.world import Box, Table, World
+
+
+@dataclass(frozen=True)
+class Scene:
+    """Arrays of a world's static shapes (metres, world frame)."""
+
+    seg_a: np.ndarray  # (S, 2) segment starts
+    seg_b: np.ndarray  # (S, 2) segment ends
+    seg_black: np.ndarray  # (S,) bool
+    disc_c: np.ndarray  # (D, 2) disc centres
+    disc_r: np.ndarray  # (D,) disc radii
+    disc_black: np.ndarray  # (D,) bool
+
+
+def build_scene(world: World) -> Scene:
+    """Walls and box edges as segments, tables as discs."""
+    segs: list[tuple[tuple[float, float], tuple[float, float], bool]] = [
+        (w.a, w.b, w.black) for w in world.walls()
+    ]
+    discs: list[tuple[tuple[float, float], float, bool]] = []
+    for o in world.objects:
+        if isinstance(o, Box):
+            corners = o.corners()
+            segs += [(corners[i], corners[(i + 1) % 4], o.black) for i in range(4)]
+        elif isinstance(o, Table):
+            discs.append((o.center, o.radius, o.black))
+    return Scene(
+        seg_a=np.array([s[0] for s in segs], dtype=float).reshape(-1, 2),
+        seg_b=np.array([s[1] for s in segs], dtype=float).reshape(-1, 2),
+        seg_black=np.array([s[2] for s in segs], dtype=bool),
+        disc_c=np.array([d[0] for d in discs], dtype=float).reshape(-1, 2),
+        disc_r=np.array([d[1] for d in discs], dtype=float),
+        disc_black=np.array([d[2] for d in discs], dtype=bool),
+    )
+
+
+class ClearanceField:
+    """Distance from a point to the nearest static solid, looked up on a grid.
+
+    Exact at cell centres; between them it is off by at most ``cell_m * sqrt(2) / 2``
+    (:attr:`error_m`), which callers add to their margins. Outside the grid the world is
+    free (distance ``cap_m``), unless the world has a room, which the grid then covers.
+    """
+
+    def __init__(self, world: World, cap_m: float = 0.6, cell_m: float = 0.02):
+        self.cap_m = cap_m
+        self.cell_m = cell_m
+        self.error_m = cell_m * math.sqrt(0.5)
+        lo, hi = _bounds(world)
+        self.origin = (lo[0], lo[1])
+        self.shape = (
+            max(1, math.ceil((hi[0] - lo[0]) / cell_m)),
+            max(1, math.ceil((hi[1] - lo[1]) / cell_m)),
+        )
+        self.dist = np.full(self.shape, cap_m)
+        self._rasterise(world)
+
+    def _cells(self, xlo: float, xhi: float, ylo: float, yhi: float):
+        """Index slices and cell-centre coordinate grids covering a box."""
+        h, (x0, y0) = self.cell_m, self.origin
+        i0, i1 = max(0, int((xlo - x0) / h)), min(self.shape[0], int((xhi - x0) / h) + 1)
+        j0, j1 = max(0, int((ylo - y0) / h)), min(self.shape[1], int((yhi - y0) / h) + 1)
+        xs = x0 + (np.arange(i0, i1) + 0.5) * h
+        ys = y0 + (np.arange(j0, j1) + 0.5) * h
+        gx, gy = np.meshgrid(xs, ys, indexing="ij")
+        return (slice(i0, i1), slice(j0, j1)), gx, gy
+
+    def _merge(self, window, d: np.ndarray) -> None:
+        if d.size:
+            self.dist[window] = np.minimum(self.dist[window], d)
+
+    def _rasterise(self, world: World) -> None:
+        c = self.cap_m
+        for wall in world.walls():
+            (ax, ay), (bx, by) = wall.a, wall.b
+            window, gx, gy = self._cells(
+                min(ax, bx) - c, max(ax, bx) + c, min(ay, by) - c, max(ay, by) + c
+            )
+            ex, ey = bx - ax, by - ay
+            length2 = ex * ex + ey * ey or 1.0
+            s = np.clip(((gx - ax) * ex + (gy - ay) * ey) / length2, 0.0, 1.0)
+            self._merge(window, np.hypot(gx - ax - s * ex, gy - ay - s * ey))
+        for o in world.objects:
+            if isinstance(o, Table):
+                (cx, cy), r = o.center, o.radius
+                window, gx, gy = self._cells(cx - r - c, cx + r + c, cy - r - c, cy + r + c)
+                self._merge(window, np.maximum(np.hypot(gx - cx, gy - cy) - r, 0.0))
+            elif isinstance(o, Box):
+                (cx, cy), reach = o.center, math.hypot(*o.size) / 2 + c
+                window, gx, gy = self._cells(cx - reach, cx + reach, cy - reach, cy + reach)
+                cos, sin = math.cos(math.radians(o.angle_deg)), math.sin(math.radians(o.angle_deg))
+                dx, dy = gx - cx, gy - cy
+                lx = np.abs(cos * dx + sin * dy) - o.size[0] / 2
+                ly = np.abs(-sin * dx + cos * dy) - o.size[1] / 2
+                self._merge(window, np.hypot(np.maximum(lx, 0.0), np.maximum(ly, 0.0)))
+        if world.room is not None:
+            window, gx, gy = self._cells(self.origin[0], 1e9, self.origin[1], 1e9)
+            w, h = world.room
+            outside = (gx < 0) | (gx > w) | (gy < 0) | (gy > h)
+            self.dist[window][outside] = 0.0
+
+    def at(self, x: float, y: float) -> float:
+        """Clearance in metres at one point (cap outside the grid)."""
+        i = int((x - self.origin[0]) / self.cell_m)
+        j = int((y - self.origin[1]) / self.cell_m)
+        if x >= self.origin[0] and y >= self.origin[1] and i < self.shape[0] and j < self.shape[1]:
+            return float(self.dist[i, j])
+        return self.cap_m
+
+    def many(self, points: np.ndarray) -> np.ndarray:
+        """Clearance at each row of ``points`` (N, 2)."""
+        idx = np.floor((points - self.origin) / self.cell_m).astype(np.intp)
+        inside = (
+            (idx >= 0).all(axis=-1) & (idx[..., 0] < self.shape[0]) & (idx[..., 1] < self.shape[1])
+        )
+        i = np.clip(idx[..., 0], 0, self.shape[0] - 1)
+        j = np.clip(idx[..., 1], 0, self.shape[1] - 1)
+        return np.where(inside, self.dist[i, j], self.cap_m)
+
+    def free_cells(self, clearance_m: float) -> np.ndarray:
+        """Centres (N, 2) of the cells with at least ``clearance_m`` clearance."""
+        i, j = np.nonzero(self.dist >= clearance_m)
+        return np.column_stack([i + 0.5, j + 0.5]) * self.cell_m + self.origin
+
+
+def _bounds(world: World) -> tuple[tuple[float, float], tuple[float, float]]:
+    """The box the grid covers: the room, or everything in the world plus a margin."""
+    if world.room is not None:
+        return (-0.1, -0.1), (world.room[0] + 0.1, world.room[1] + 0.1)
+    pts = [world.start]
+    for o in world.objects:
+        if isinstance(o, Box):
+            pts += o.corners()
+        elif isinstance(o, Table):
+            pts += [(o.center[0] - o.radius, o.center[1] - o.radius)]
+            pts += [(o.center[0] + o.radius, o.center[1] + o.radius)]
+    for w in world.walls():
+        pts += [w.a, w.b]
+    for g in world.guests:
+        pts += [g.start, *g.path]
+    arr = np.array(pts, dtype=float)
+    return tuple(arr.min(axis=0) - 3.0), tuple(arr.max(axis=0) + 3.0)

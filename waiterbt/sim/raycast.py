@@ -1,0 +1,215 @@
+"""Ray casting against segments and circles, and the simulated IR array built on it.
+
+:func:`ray_segments` and :func:`ray_circles` are the plain vectorised forms (rays x shapes in
+one pass). :class:`IRArray` is the fast path the simulator calls every tick: the robot never
+turns, so its ray directions are constant, and everything that depends only on the static
+geometry near the robot is precomputed and refreshed only after the robot has moved a while.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from waiterbt.robot import IRConfig
+from waiterbt.sim.geometry import Scene
+
+
+def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
+
+
+def ray_segments(origins: np.ndarray, dirs: np.ndarray, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Distance along each ray (R) to each segment (S): an (R, S) array, inf when missed.
+
+    ``origins`` and unit ``dirs`` are (R, 2); segment ``s`` runs from ``a[s]`` to ``b[s]``.
+    """
+    o, d = origins[:, None, :], dirs[:, None, :]
+    e = (b - a)[None, :, :]
+    w = a[None, :, :] - o
+    den = _cross(d, e)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = _cross(w, e) / den
+        u = _cross(w, d) / den
+    hit = (den != 0) & (t >= 0) & (u >= 0) & (u <= 1)
+    return np.where(hit, t, np.inf)
+
+
+def ray_circles(
+    origins: np.ndarray, dirs: np.ndarray, centres: np.ndarray, radii: np.ndarray
+) -> np.ndarray:
+    """Distance along each ray (R) to each circle (C): (R, C), inf when missed.
+
+    A ray starting inside a circle hits it at 0 if it points inwards, else misses it.
+    """
+    m = origins[:, None, :] - centres[None, :, :]
+    bq = np.einsum("rcj,rj->rc", m, dirs)
+    q = np.einsum("rcj,rcj->rc", m, m) - radii[None, :] ** 2
+    disc = bq * bq - q
+    t = -bq - np.sqrt(np.maximum(disc, 0.0))
+    hit = (disc >= 0) & (t >= 0)
+    inside = (q < 0) & (bq < 0)
+    return np.where(inside, 0.0, np.where(hit, t, np.inf))
+
+
+class IRArray:
+    """The 8 IR sensors on the robot's rim, cast against a scene and the guests.
+
+    Sensor ``i`` sits at ``radius_m`` from the centre at its bearing and sees a cone of
+    ``fov_deg`` sampled by ``rays`` rays; its true range is the nearest hit in the cone,
+    measured from the sensor. Black shapes are not seen.
+    """
+
+    def __init__(self, ir: IRConfig, radius_m: float, scene: Scene, rays: int = 5):
+        self.ir = ir
+        bearings = np.radians(np.asarray(ir.bearings_deg, dtype=float))
+        spread = np.radians(ir.fov_deg) * (np.linspace(-0.5, 0.5, rays) if rays > 1 else [0.0])
+        angles = (bearings[:, None] + spread[None, :]).ravel()
+        self.sensors = len(bearings)
+        self.rays = rays
+        self.dirs = np.column_stack([np.cos(angles), np.sin(angles)])
+        self.offsets = np.repeat(
+            radius_m * np.column_stack([np.cos(bearings), np.sin(bearings)]), rays, axis=0
+        )
+        self.off_d = np.einsum("rj,rj->r", self.offsets, self.dirs)
+        self.off_off = np.einsum("rj,rj->r", self.offsets, self.offsets)
+        self.dirs_perp = np.column_stack([self.dirs[:, 1], -self.dirs[:, 0]])  # c x d = perp @ c
+        seen = ~scene.seg_black
+        self._seg_a, self._seg_b = scene.seg_a[seen], scene.seg_b[seen]
+        seen = ~scene.disc_black
+        self._disc_c, self._disc_r = scene.disc_c[seen], scene.disc_r[seen]
+        self.slack_m = 0.25
+        self.reach_m = radius_m + ir.max_range_m + 0.01
+        self._cull_at: tuple[float, float] | None = None
+
+    def _cull(self, x: float, y: float) -> None:
+        """Keep the static shapes within reach of (x, y) + slack and precompute their terms."""
+        self._cull_at = (x, y)
+        reach = self.reach_m + self.slack_m
+        c = np.array([x, y])
+        a, b = self._seg_a, self._seg_b
+        e = b - a
+        length2 = np.maximum(np.einsum("sj,sj->s", e, e), 1e-300)
+        s = np.clip(np.einsum("sj,sj->s", c - a, e) / length2, 0.0, 1.0)
+        near = np.hypot(*(a + s[:, None] * e - c).T) <= reach
+        a, e = a[near], e[near]
+        d, off = self.dirs[:, None, :], self.offsets[:, None, :]
+        den = _cross(d, e[None])
+        with np.errstate(divide="ignore", invalid="ignore"):
+            inv = np.where(den != 0, 1.0 / den, 0.0)
+            self._tt = np.where(den != 0, (_cross(a, e)[None] - _cross(off, e[None])) * inv, np.nan)
+            self._tu = (_cross(a[None], d) - _cross(off, d)) * inv
+        self._inv = inv
+        self._e_perp = np.column_stack([e[:, 1], -e[:, 0]]) if len(e) else np.zeros((0, 2))
+        self._nseg = len(e)
+        dist = np.hypot(*(self._disc_c - c).T) - self._disc_r if len(self._disc_r) else []
+        keep = np.asarray(dist) <= reach
+        self._near_c, self._near_r = self._disc_c[keep], self._disc_r[keep]
+
+    def true_ranges(self, x: float, y: float, guest_c: np.ndarray, guest_r: np.ndarray):
+        """Exact range of each sensor in metres (inf when nothing is within reach)."""
+        at = self._cull_at
+        if at is None or abs(x - at[0]) + abs(y - at[1]) > self.slack_m:
+            self._cull(x, y)
+        c = np.array([x, y])
+        best = None
+        if self._nseg:
+            t = self._tt - (self._e_perp @ c) * self._inv
+            u = self._tu - (self.dirs_perp @ c)[:, None] * self._inv
+            hit = (t >= 0) & (u >= 0) & (u <= 1)
+            best = np.where(hit, t, np.inf).min(axis=1)
+        centres, radii = self._near_c, self._near_r
+        if len(guest_r):
+            rel = guest_c - c
+            near = np.einsum("gj,gj->g", rel, rel) < (self.reach_m + guest_r) ** 2
+            if near.any():
+                centres = np.concatenate([centres, guest_c[near]])
+                radii = np.concatenate([radii, guest_r[near]])
+        if len(radii):
+            dz = c - centres  # (C, 2)
+            bq = (self.dirs @ dz.T) + self.off_d[:, None]
+            q = (
+                2.0 * (self.offsets @ dz.T)
+                + (np.einsum("cj,cj->c", dz, dz) - radii * radii)[None, :]
+                + self.off_off[:, None]
+            )
+            disc = bq * bq - q
+            t = -bq - np.sqrt(np.maximum(disc, 0.0))
+            circles = np.where((disc >= 0) & (t >= 0), t, np.inf).min(axis=1)
+            best = circles if best is None else np.minimum(best, circles)
+        if best is None:
+            return np.full(self.sensors, np.inf)
+        return best.reshape(self.sensors, self.rays).min(axis=1)
+
+    def measure(self, true_m: np.ndarray, noise: np.ndarray, lost: np.ndarray) -> tuple:
+        """Readings as the sensor reports them: true range + ``noise`` (m); beyond the
+        maximum range +inf, below the minimum -inf; NaN where ``lost``."""
+        ir = self.ir
+        seen = np.isfinite(true_m)
+        value = np.where(seen, true_m + noise, np.inf)
+        value = np.where(value > ir.max_range_m, np.inf, value)
+        value = np.where(value < ir.min_range_m, -np.inf, value)
+        value = np.where(lost, np.nan, value)
+        return tuple(value.tolist())
+
+
+def sweep_disc(
+    p0: tuple[float, float],
+    p1: tuple[float, float],
+    radius_m: float,
+    scene: Scene,
+    guest_c: np.ndarray,
+    guest_r: np.ndarray,
+) -> float | None:
+    """Distance in metres the disc at ``p0`` moves towards ``p1`` before it first touches
+    anything (black shapes included), or None if the whole move is clear."""
+    dx, dy = p1[0] - p0[0], p1[1] - p0[1]
+    length = math.hypot(dx, dy)
+    if length == 0.0:
+        return None
+    o = np.array([p0])
+    d = np.array([[dx / length, dy / length]])
+    a, b = scene.seg_a, scene.seg_b
+    e = b - a
+    n = np.column_stack([-e[:, 1], e[:, 0]]) / np.maximum(np.hypot(*e.T), 1e-300)[:, None]
+    grown_a = np.concatenate([a + radius_m * n, a - radius_m * n])
+    grown_b = np.concatenate([b + radius_m * n, b - radius_m * n])
+    centres = np.concatenate([a, b, scene.disc_c, guest_c])
+    radii = np.concatenate(
+        [np.full(2 * len(a), radius_m), scene.disc_r + radius_m, guest_r + radius_m]
+    )
+    hits = [ray_segments(o, d, grown_a, grown_b).ravel(), ray_circles(o, d, centres, radii).ravel()]
+    if len(a):
+        # already touching a wall and pushing into it: no motion at all
+        s = np.clip(
+            np.einsum("sj,sj->s", o - a, e) / np.maximum(np.einsum("sj,sj->s", e, e), 1e-300),
+            0.0,
+            1.0,
+        )
+        away = o - (a + s[:, None] * e)
+        touching = (np.hypot(*away.T) < radius_m) & (away @ d[0] < 0)
+        if touching.any():
+            return 0.0
+    first = min(float(h.min()) if h.size else math.inf for h in hits)
+    return first if first <= length else None
+
+
+def disc_gap(
+    p: tuple[float, float], radius_m: float, scene: Scene, guest_c: np.ndarray, guest_r: np.ndarray
+) -> float:
+    """Smallest distance in metres between the disc at ``p`` and anything (negative: overlap)."""
+    c = np.asarray(p, dtype=float)
+    gaps = [math.inf]
+    a, e = scene.seg_a, scene.seg_b - scene.seg_a
+    if len(a):
+        s = np.clip(
+            np.einsum("sj,sj->s", c - a, e) / np.maximum(np.einsum("sj,sj->s", e, e), 1e-300),
+            0.0,
+            1.0,
+        )
+        gaps.append(float(np.hypot(*(a + s[:, None] * e - c).T).min()))
+    for centres, radii in ((scene.disc_c, scene.disc_r), (guest_c, guest_r)):
+        if len(radii):
+            gaps.append(float((np.hypot(*(centres - c).T) - radii).min()))
+    return min(gaps) - radius_m

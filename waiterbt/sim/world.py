@@ -1,0 +1,328 @@
+"""World files: the room, its walls, boxes and tables, the guests, the robot's start and goals.
+
+A world is plain data (:class:`World`, frozen). :func:`load_world` reads one from YAML with
+:func:`waiterbt.yamlio.load_file` and checks it with :class:`waiterbt.schema.Reader`, so every
+problem is reported as ``FILE:LINE:COL: error: WHAT``. The schema is documented in
+``docs/worlds.md``. Coordinates are metres in the world frame (x right along the room's
+width, y up along its height, origin at the room's lower-left corner); angles in degrees.
+
+Objects and guests are lists of one-key mappings ``- kind: {params}``, like mission nodes,
+so a later kind (a randomised ``crowd``, say) is one more entry in :data:`OBJECT_KINDS` or
+:data:`GUEST_KINDS`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+from waiterbt.errors import Diagnostics, Mark
+from waiterbt.schema import Param, Reader, did_you_mean
+from waiterbt.yamlio import MarkedList, MarkedMap, load_file
+
+Vec = tuple[float, float]
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A wall segment from ``a`` to ``b``."""
+
+    a: Vec
+    b: Vec
+    black: bool = False
+    name: str = ""
+
+
+@dataclass(frozen=True)
+class Box:
+    """A rectangle of ``size`` (along x, along y before rotation) centred on ``center``,
+    rotated ``angle_deg`` counter-clockwise."""
+
+    center: Vec
+    size: Vec
+    angle_deg: float = 0.0
+    black: bool = False
+    name: str = ""
+
+    def corners(self) -> list[Vec]:
+        c, s = math.cos(math.radians(self.angle_deg)), math.sin(math.radians(self.angle_deg))
+        hx, hy = self.size[0] / 2, self.size[1] / 2
+        local = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
+        return [(self.center[0] + c * x - s * y, self.center[1] + s * x + c * y) for x, y in local]
+
+    def contains(self, p: Vec, margin: float = 0.0) -> bool:
+        """True if ``p`` is inside the box grown by ``margin`` metres (rounded corners)."""
+        c, s = math.cos(math.radians(self.angle_deg)), math.sin(math.radians(self.angle_deg))
+        dx, dy = p[0] - self.center[0], p[1] - self.center[1]
+        lx, ly = abs(c * dx + s * dy) - self.size[0] / 2, abs(-s * dx + c * dy) - self.size[1] / 2
+        if margin > 0:
+            return math.hypot(max(lx, 0.0), max(ly, 0.0)) < margin
+        return lx < 0 and ly < 0
+
+
+@dataclass(frozen=True)
+class Table:
+    """A round table (or any disc-shaped object)."""
+
+    center: Vec
+    radius: float
+    black: bool = False
+    name: str = ""
+
+    def contains(self, p: Vec, margin: float = 0.0) -> bool:
+        return math.dist(p, self.center) < self.radius + margin
+
+
+@dataclass(frozen=True)
+class GuestSpec:
+    """A guest: a disc that ``stand``s, ``wander``s (random walk) or walks ``waypoints``."""
+
+    kind: str
+    start: Vec
+    radius: float = 0.25
+    speed: float = 0.0  # m/s; for wanderers the mean of their speeds
+    pause_s: float = 0.0  # wanderers rest this long on average between walks
+    path: tuple[Vec, ...] = ()
+    name: str = ""
+
+
+@dataclass(frozen=True)
+class World:
+    """Everything static in a simulated world, plus the guests' specifications."""
+
+    name: str = "empty"
+    source: str = "<empty>"
+    room: Vec | None = None  # (width, height) in metres; None: unbounded
+    objects: tuple[Wall | Box | Table, ...] = ()
+    guests: tuple[GuestSpec, ...] = ()
+    start: Vec = (0.0, 0.0)
+    goals: tuple[Vec, ...] = ()
+    start_mark: Mark = Mark("<empty>")
+
+    def walls(self) -> list[Wall]:
+        """Every wall segment: the room's four sides, then the ``wall`` objects."""
+        out = []
+        if self.room is not None:
+            w, h = self.room
+            corners = [(0.0, 0.0), (w, 0.0), (w, h), (0.0, h)]
+            out += [Wall(corners[i], corners[(i + 1) % 4], name="room") for i in range(4)]
+        return out + [o for o in self.objects if isinstance(o, Wall)]
+
+    def solid_at(self, p: Vec, margin: float = 0.0) -> Box | Table | None:
+        """The box or table that ``p`` is inside (grown by ``margin``), or None."""
+        for o in self.objects:
+            if isinstance(o, (Box, Table)) and o.contains(p, margin):
+                return o
+        return None
+
+    def inside_room(self, p: Vec, margin: float = 0.0) -> bool:
+        if self.room is None:
+            return True
+        return margin <= p[0] <= self.room[0] - margin and margin <= p[1] <= self.room[1] - margin
+
+
+EMPTY = World()
+
+_NAME = Param("name", "str", default="", doc="label in messages and plots")
+_BLACK = Param("black", "bool", default=False, doc="invisible to the IR sensors")
+_AT = Param("at", "vec2", "m", doc="centre [x, y]")
+OBJECT_KINDS: dict[str, list[Param]] = {
+    "wall": [Param("from", "vec2", "m"), Param("to", "vec2", "m"), _BLACK, _NAME],
+    "box": [
+        _AT,
+        Param("size", "vec2", "m", doc="[along x, along y]", min=0.0, exclusive_min=True),
+        Param("angle", "float", "deg", 0.0, "rotation, counter-clockwise"),
+        _BLACK,
+        _NAME,
+    ],
+    "table": [_AT, Param("radius", "float", "m", min=0.0, exclusive_min=True), _BLACK, _NAME],
+}
+_G_RADIUS = Param("radius", "float", "m", 0.25, "body radius", min=0.05, max=1.0)
+_G_SPEED = Param("speed", "float", "m/s", 0.6, "walking speed", min=0.0, max=2.0)
+GUEST_KINDS: dict[str, list[Param]] = {
+    "stand": [_AT, _G_RADIUS, _NAME],
+    "wander": [
+        _AT,
+        _G_RADIUS,
+        _G_SPEED,
+        Param("pause", "float", "s", 3.0, "mean rest between walks", min=0.0),
+        _NAME,
+    ],
+    "waypoints": [
+        Param("path", "list", "m", doc="[[x, y], ...], walked in a loop from the first"),
+        _G_RADIUS,
+        _G_SPEED,
+        _NAME,
+    ],
+}
+_TOP = [
+    Param("world", "str", default="", doc="world name (default: the file name)"),
+    Param("goals", "list", "m", (), "goal points [[x, y], ...]"),
+    Param("objects", "list", None, ()),
+    Param("guests", "list", None, ()),
+]
+_ROOM = [
+    Param("width", "float", "m", doc="extent along x", min=0.0, exclusive_min=True),
+    Param("height", "float", "m", doc="extent along y", min=0.0, exclusive_min=True),
+]
+_ROBOT = [Param("start", "vec2", "m", doc="start position [x, y] of the robot's centre")]
+_POINT = Param("point", "vec2", "m")
+
+
+def load_world(path: str | Path) -> World:
+    """Load and check a world file; raise :class:`~waiterbt.errors.InvalidFile` on problems."""
+    doc = load_file(path)
+    diags = Diagnostics()
+    world = parse_world(doc, str(path), diags)
+    diags.raise_if_errors()
+    assert world is not None
+    return world
+
+
+def parse_world(doc: Any, name: str, diags: Diagnostics) -> World | None:
+    """Check a loaded world document; every problem goes to ``diags``."""
+    reader = Reader(diags)
+    top_mark = getattr(doc, "mark", Mark(name))
+    top = reader.params(doc, _TOP, top_mark, "the world", extra_keys=("room", "robot"))
+    if not isinstance(doc, MarkedMap) or top is None:
+        return None
+    room = None
+    if "room" in doc:
+        checked = reader.params(doc["room"], _ROOM, doc.value_mark("room"), "'room'")
+        room = (checked["width"], checked["height"]) if checked else None
+    robot = None
+    if "robot" not in doc:
+        reader.error(top_mark, "missing section 'robot'", "add 'robot: {start: [x, y]}'")
+    else:
+        robot = reader.params(doc["robot"], _ROBOT, doc.value_mark("robot"), "'robot'")
+    objects = [_item(reader, raw, m, OBJECT_KINDS, "object") for raw, m in _items(doc, "objects")]
+    guests = [_item(reader, raw, m, GUEST_KINDS, "guest") for raw, m in _items(doc, "guests")]
+    goals = _points(reader, doc.get("goals"), doc.value_mark("goals"), "'goals'", 0)
+    built_guests = [_guest(reader, *g) for g in guests if g is not None]
+    if reader.problems or robot is None or goals is None:
+        return None
+    world = World(
+        name=top["world"] or Path(name).stem,
+        source=name,
+        room=room,
+        objects=tuple(_object(kind, v) for kind, v, _ in objects),
+        guests=tuple(built_guests),
+        start=robot["start"],
+        goals=tuple(goals),
+        start_mark=doc["robot"].value_mark("start"),
+    )
+    _check_places(reader, world, [g[2] for g in guests], doc.get("goals"))
+    return None if reader.problems else world
+
+
+def _items(doc: MarkedMap, key: str) -> list[tuple[Any, Mark]]:
+    raw = doc.get(key)
+    if not isinstance(raw, MarkedList):
+        return []
+    return list(zip(raw, raw.item_marks))
+
+
+def _item(
+    reader: Reader, raw: Any, mark: Mark, kinds: dict[str, list[Param]], what: str
+) -> tuple[str, dict[str, Any], MarkedMap] | None:
+    """``- kind: {params}`` -> (kind, checked params, the raw params), or None after an error."""
+    if not isinstance(raw, MarkedMap) or len(raw) != 1:
+        example = next(iter(kinds))
+        reader.error(mark, f"each {what} must be a one-key mapping like '- {example}: {{...}}'")
+        return None
+    kind = next(iter(raw))
+    if kind not in kinds:
+        hint = did_you_mean(kind, kinds) or "known: " + ", ".join(kinds)
+        reader.error(raw.key_mark(kind), f"unknown {what} kind '{kind}'", hint)
+        return None
+    values = reader.params(raw[kind], kinds[kind], raw.value_mark(kind), f"{what} '{kind}'")
+    if values is None:
+        return None
+    return kind, values, raw[kind]
+
+
+def _points(reader: Reader, raw: Any, mark: Mark, what: str, least: int) -> list[Vec] | None:
+    """A list of at least ``least`` [x, y] points in metres."""
+    if raw is None:
+        return []
+    if not isinstance(raw, list):
+        reader.error(mark, f"{what} must be a list of [x, y] points")
+        return None
+    if len(raw) < least:
+        reader.error(mark, f"{what} needs at least {least} points, got {len(raw)}")
+        return None
+    marks = raw.item_marks if isinstance(raw, MarkedList) else [mark] * len(raw)
+    out = [reader.value(v, _POINT, m, f"{what}[{i}]") for i, (v, m) in enumerate(zip(raw, marks))]
+    return None if None in out else out
+
+
+def _object(kind: str, v: dict[str, Any]) -> Wall | Box | Table:
+    if kind == "wall":
+        return Wall(v["from"], v["to"], v["black"], v["name"])
+    if kind == "box":
+        return Box(v["at"], v["size"], v["angle"], v["black"], v["name"])
+    return Table(v["at"], v["radius"], v["black"], v["name"])
+
+
+def _guest(reader: Reader, kind: str, v: dict[str, Any], raw: MarkedMap) -> GuestSpec | None:
+    if kind == "waypoints":
+        path = _points(reader, raw["path"], raw.value_mark("path"), "'path'", 2)
+        if path is None:
+            return None
+        return GuestSpec(kind, path[0], v["radius"], v["speed"], 0.0, tuple(path), v["name"])
+    speed = v.get("speed", 0.0)
+    return GuestSpec(kind, v["at"], v["radius"], speed, v.get("pause", 0.0), (), v["name"])
+
+
+def _describe(o: Wall | Box | Table) -> str:
+    kind = type(o).__name__.lower()
+    return f"{kind} '{o.name}'" if o.name else f"a {kind} at ({o.center[0]:g}, {o.center[1]:g})"
+
+
+def _check_places(reader: Reader, world: World, guest_raws: list[MarkedMap], goals: Any) -> None:
+    """The start, the guests and the goals must be in free space inside the room."""
+    place_checks: list[tuple[Vec, Mark, str, float]] = [
+        (world.start, world.start_mark, "the robot's start", 0.0)
+    ]
+    for guest, raw in zip(world.guests, guest_raws):
+        key = "path" if guest.kind == "waypoints" else "at"
+        label = f"guest '{guest.name}'" if guest.name else "a guest"
+        place_checks.append((guest.start, raw.value_mark(key), label, guest.radius))
+    goal_marks = goals.item_marks if isinstance(goals, MarkedList) else []
+    for point, mark in zip(world.goals, goal_marks):
+        place_checks.append((point, mark, "a goal", 0.0))
+    for point, mark, label, radius in place_checks:
+        where = f"({point[0]:g}, {point[1]:g})"
+        if not world.inside_room(point, radius):
+            reader.error(mark, f"{label} {where} is outside the room")
+            continue
+        solid = world.solid_at(point, radius)
+        if solid is not None:
+            reader.error(mark, f"{label} {where} is inside {_describe(solid)}")
+
+
+def check_start(world: World, radius_m: float, diags: Diagnostics) -> None:
+    """The robot's disc (``radius_m``) at the start must not touch a wall, object or guest."""
+    p = world.start
+    where = f"the robot (radius {radius_m:g} m) at ({p[0]:g}, {p[1]:g})"
+    solid = world.solid_at(p, radius_m)
+    if solid is not None:
+        diags.error(world.start_mark, f"{where} overlaps {_describe(solid)}")
+    for wall in world.walls():
+        if _segment_distance(p, wall.a, wall.b) < radius_m:
+            diags.error(world.start_mark, f"{where} overlaps a wall")
+            break
+    for guest in world.guests:
+        if math.dist(p, guest.start) < radius_m + guest.radius:
+            diags.error(world.start_mark, f"{where} overlaps a guest")
+            break
+
+
+def _segment_distance(p: Vec, a: Vec, b: Vec) -> float:
+    ex, ey = b[0] - a[0], b[1] - a[1]
+    length2 = ex * ex + ey * ey
+    s = 0.0 if length2 == 0 else ((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / length2
+    s = min(1.0, max(0.0, s))
+    return math.hypot(p[0] - a[0] - s * ex, p[1] - a[1] - s * ey)

@@ -1,0 +1,153 @@
+"""Liquid in an open glass: the first slosh mode as a linear oscillator (MOTION.md section 3).
+
+Per planar axis the wall rise of the first antisymmetric mode obeys
+
+    eta'' + 2 zeta w1 eta' + w1^2 eta = -C (R w1^2 / g) a(t),   C = 2 / (xi1^2 - 1),
+
+and the remaining share of the quasi-static tilt follows the acceleration at once:
+``rise = eta - (1 - C) R a / g``. The rise of the glass is the norm of the two axes' rises.
+At a constant acceleration the rise settles at ``R a / g``. The glass spills when the rise
+exceeds the freeboard; ``peak_ratio`` is the largest rise over the freeboard.
+
+Everything is in SI units: metres, seconds, m/s^2. Discretisations are exact for the input
+they assume (a first-order hold for :func:`simulate_slosh`, a zero-order hold for
+:class:`SloshState`), so results do not depend on the step beyond that assumption.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from waiterbt.sim.lti import foh, zoh
+
+if TYPE_CHECKING:
+    from waiterbt.robot import GlassConfig
+
+G = 9.80665  # m/s^2
+XI1 = 1.8412  # first zero of J1', the first antisymmetric mode of a cylinder
+
+
+@dataclass(frozen=True)
+class Glass:
+    """A cylindrical glass: inner radius, liquid height and freeboard in metres, damping ratio."""
+
+    radius_m: float = 0.035
+    fill_m: float = 0.08
+    freeboard_m: float = 0.01
+    damping: float = 0.01
+
+    @classmethod
+    def from_config(cls, cfg: GlassConfig) -> Glass:
+        return cls(cfg.radius_m, cfg.fill_m, cfg.freeboard_m, cfg.damping)
+
+    @property
+    def omega1(self) -> float:
+        """Natural angular frequency of the first mode, rad/s."""
+        r = self.radius_m
+        return math.sqrt(G * XI1 / r * math.tanh(XI1 * self.fill_m / r))
+
+    @property
+    def frequency_hz(self) -> float:
+        return self.omega1 / (2.0 * math.pi)
+
+    @property
+    def period_s(self) -> float:
+        return 2.0 * math.pi / self.omega1
+
+    @property
+    def modal_share(self) -> float:
+        """``C``: the first mode's share of the quasi-static tilt (about 0.837)."""
+        return 2.0 / (XI1 * XI1 - 1.0)
+
+    @property
+    def gain(self) -> float:
+        """``K = C R w1^2 / g``: input gain of the modal equation, 1/s^2 per m/s^2 of tray."""
+        return self.modal_share * self.radius_m * self.omega1**2 / G
+
+    @property
+    def static_gain(self) -> float:
+        """``(1 - C) R / g``: rise in metres per m/s^2 that follows the acceleration at once."""
+        return (1.0 - self.modal_share) * self.radius_m / G
+
+    def modal_system(self) -> tuple[np.ndarray, np.ndarray]:
+        """``(A, B)`` of the modal state ``[eta, eta']`` driven by the acceleration."""
+        w, z = self.omega1, self.damping
+        a = np.array([[0.0, 1.0], [-w * w, -2.0 * z * w]])
+        b = np.array([[0.0], [-self.gain]])
+        return a, b
+
+
+def simulate_slosh(t: np.ndarray, ax: np.ndarray, ay: np.ndarray, glass: Glass) -> np.ndarray:
+    """The rise in metres at every sample of a whole acceleration trace (glass at rest at t[0]).
+
+    ``t`` in seconds (increasing), ``ax``/``ay`` the tray's planar acceleration in m/s^2 at
+    those times, taken as linear between samples (exact first-order-hold discretisation).
+    """
+    t = np.asarray(t, dtype=float)
+    acc = np.column_stack([np.asarray(ax, dtype=float), np.asarray(ay, dtype=float)])
+    if t.ndim != 1 or acc.shape[0] != t.size:
+        raise ValueError("t, ax and ay must be 1-D arrays of the same length")
+    n = t.size
+    eta = np.zeros((n, 2))
+    if n == 0:
+        return np.zeros(0)
+    a_mat, b_mat = glass.modal_system()
+    steps = np.diff(t)
+    if np.any(steps <= 0):
+        raise ValueError("t must be strictly increasing")
+    cache: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
+    x = np.zeros((2, 2))  # rows: eta, eta'; columns: axes x, y
+    for k in range(1, n):
+        h = float(steps[k - 1])
+        key = round(h, 12)
+        if key not in cache:
+            cache[key] = foh(a_mat, b_mat, h)
+        phi, g0, g1 = cache[key]
+        x = phi @ x + g0 @ acc[k - 1 : k] + g1 @ acc[k : k + 1]
+        eta[k] = x[0]
+    rise = eta - glass.static_gain * acc
+    return np.hypot(rise[:, 0], rise[:, 1])
+
+
+@dataclass
+class SloshState:
+    """The liquid in one glass, stepped one interval at a time.
+
+    :meth:`step` takes the tray's planar acceleration in m/s^2, held constant over ``dt_s``,
+    and returns the rise in metres at the end of the interval.
+    """
+
+    glass: Glass
+    state: np.ndarray = field(default_factory=lambda: np.zeros((2, 2)))  # [eta, eta'] x axes
+    rise_m: float = 0.0
+    peak_m: float = 0.0
+    _maps: dict[float, tuple[np.ndarray, np.ndarray]] = field(default_factory=dict, repr=False)
+
+    def step(self, ax: float, ay: float, dt_s: float) -> float:
+        maps = self._maps.get(dt_s)
+        if maps is None:
+            maps = self._maps[dt_s] = zoh(*self.glass.modal_system(), dt_s)
+        phi, gamma = maps
+        acc = np.array([[ax, ay]])
+        self.state = phi @ self.state + gamma @ acc
+        static = self.glass.static_gain
+        self.rise_m = math.hypot(self.state[0, 0] - static * ax, self.state[0, 1] - static * ay)
+        self.peak_m = max(self.peak_m, self.rise_m)
+        return self.rise_m
+
+    @property
+    def ratio(self) -> float:
+        """Current rise over the freeboard."""
+        return self.rise_m / self.glass.freeboard_m
+
+    @property
+    def peak_ratio(self) -> float:
+        return self.peak_m / self.glass.freeboard_m
+
+    @property
+    def spilled(self) -> bool:
+        return self.peak_m > self.glass.freeboard_m
