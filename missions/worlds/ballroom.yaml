@@ -18,14 +18,14 @@ objects:
   - table: {name: table 8, at: [7.75, 4.75], radius: 0.6}
 guests:
   # at the bar
-  - stand: {at: [4.5, 8.8]}
-  - stand: {at: [5.5, 8.8]}
-  - stand: {at: [6.5, 8.8]}
-  - stand: {at: [7.5, 8.8]}
+  - stand: {at: [4.5, 8.95]}
+  - stand: {at: [5.5, 8.95]}
+  - stand: {at: [6.5, 8.95]}
+  - stand: {at: [7.5, 8.95]}
   # at the tables
   - stand: {at: [2.5, 3.95]}
   - stand: {at: [3.45, 3.0]}
-  - stand: {at: [6.0, 2.05]}
+  - stand: {at: [6.0, 2.15]}
   - stand: {at: [6.95, 3.0]}
   - stand: {at: [9.5, 3.95]}
   - stand: {at: [1.55, 6.5]}

@@ -70,6 +70,7 @@ class ClearanceField:
             max(1, math.ceil((hi[1] - lo[1]) / cell_m)),
         )
         self.dist = np.full(self.shape, cap_m)
+        self._last = np.array(self.shape) - 1
         self._rasterise(world)
 
     def _cells(self, xlo: float, xhi: float, ylo: float, yhi: float):
@@ -125,14 +126,11 @@ class ClearanceField:
         return self.cap_m
 
     def many(self, points: np.ndarray) -> np.ndarray:
-        """Clearance at each row of ``points`` (N, 2)."""
-        idx = np.floor((points - self.origin) / self.cell_m).astype(np.intp)
-        inside = (
-            (idx >= 0).all(axis=-1) & (idx[..., 0] < self.shape[0]) & (idx[..., 1] < self.shape[1])
-        )
-        i = np.clip(idx[..., 0], 0, self.shape[0] - 1)
-        j = np.clip(idx[..., 1], 0, self.shape[1] - 1)
-        return np.where(inside, self.dist[i, j], self.cap_m)
+        """Clearance at each point of ``points`` (..., 2). The grid's edge cells stand for
+        everything beyond it (the grid reaches past the room, or 3 m past every object)."""
+        idx = ((points - self.origin) * (1.0 / self.cell_m)).astype(np.intp)
+        idx = np.minimum(np.maximum(idx, 0), self._last)
+        return self.dist[idx[..., 0], idx[..., 1]]
 
     def free_cells(self, clearance_m: float) -> np.ndarray:
         """Centres (N, 2) of the cells with at least ``clearance_m`` clearance."""
