@@ -1,0 +1,3 @@
+room: {width: 5, height: 5}
+robot: {start: [1, 1]}
+room: {width: 6, height: 6}

@@ -1,0 +1,2 @@
+room: {width: 5, height: 5}
+objects: []

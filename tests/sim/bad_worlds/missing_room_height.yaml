@@ -1,0 +1,3 @@
+world: a
+room: {width: 5}
+robot: {start: [1, 1]}
