@@ -64,7 +64,8 @@ class IRArray:
     def __init__(self, ir: IRConfig, radius_m: float, scene: Scene, rays: int = 5):
         self.ir = ir
         bearings = np.radians(np.asarray(ir.bearings_deg, dtype=float))
-        spread = np.radians(ir.fov_deg) * (np.linspace(-0.5, 0.5, rays) if rays > 1 else np.zeros(1))
+        fractions = np.linspace(-0.5, 0.5, rays) if rays > 1 else np.zeros(1)
+        spread = np.radians(ir.fov_deg) * fractions
         angles = (bearings[:, None] + spread[None, :]).ravel()
         self.sensors = len(bearings)
         self.rays = rays
