@@ -116,13 +116,26 @@ def plot_trace(trace_path: str | Path, out_path: str | Path, world: Any = None) 
 
 
 def draw_world(ax: Any, world: Any) -> None:
-    """Draw a world's walls, boxes, tables and guests (at their start) on ``ax``."""
+    """Draw a world's walls, boxes, tables, goals and guests (where they start) on ``ax``,
+    in the robot's start frame (the trace's frame: the robot starts at (0, 0))."""
     from matplotlib.patches import Circle, Polygon
 
-    for (x0, y0), (x1, y1) in world.segments():
-        ax.plot([x0, x1], [y0, y1], color="0.3", lw=1.5)
-    for poly, black in world.polygons():
-        ax.add_patch(Polygon(poly, closed=True, color="0.1" if black else "0.6", alpha=0.7))
-    for (cx, cy), r, kind in world.discs():
-        color = {"guest": "tab:pink", "table": "tan"}.get(kind, "0.5")
-        ax.add_patch(Circle((cx, cy), r, color=color, alpha=0.6))
+    from waiterbt.sim.world import Box, Table
+
+    sx, sy = world.start
+    for wall in world.walls():
+        (x0, y0), (x1, y1) = wall.a, wall.b
+        ax.plot([x0 - sx, x1 - sx], [y0 - sy, y1 - sy], color="0.1" if wall.black else "0.4")
+    for obj in world.objects:
+        shade = "0.1" if obj.black else "0.65"
+        if isinstance(obj, Box):
+            corners = [(x - sx, y - sy) for x, y in obj.corners()]
+            ax.add_patch(Polygon(corners, closed=True, color=shade, alpha=0.8))
+        elif isinstance(obj, Table):
+            cx, cy = obj.center
+            ax.add_patch(Circle((cx - sx, cy - sy), obj.radius, color="tan", alpha=0.8))
+    for guest in world.guests:
+        gx, gy = guest.start
+        ax.add_patch(Circle((gx - sx, gy - sy), guest.radius, color="tab:pink", alpha=0.5))
+    for gx, gy in world.goals:
+        ax.plot(gx - sx, gy - sy, marker="*", color="gold", ms=12, mec="k")

@@ -19,9 +19,10 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 import py_trees
 
-from waiterbt.analysis import central_difference, trapezoid_distance
+from waiterbt.analysis import peaks, trapezoid_distance
 from waiterbt.context import MissionContext
 from waiterbt.drivers.base import Driver, open_driver
 from waiterbt.errors import DriverError, UsageError
@@ -82,7 +83,11 @@ class Run:
             planar=mission.planar,
             seed_profile=mission.seed_profile,
         )
-        goals = self.world.goals if self.world else ()
+        # odometry (and so every node) works in the start frame: the robot starts at (0, 0)
+        goals = ()
+        if self.world is not None:
+            sx, sy = self.world.start
+            goals = tuple((gx - sx, gy - sy) for gx, gy in self.world.goals)
         self.ctx = MissionContext(
             robot=self.robot, engine=self.engine, dt_s=self.dt, seed=self.seed, goals=goals
         )
@@ -236,14 +241,13 @@ class Run:
     def summary(self) -> dict[str, Any]:
         """SPEC section 5's summary fields for the run so far."""
         n = len(self.vx)
-        t = [i * self.dt for i in range(n)]
-        speed = [math.hypot(a, b) for a, b in zip(self.vx, self.vy)]
-        peak_accel = peak_jerk = 0.0
-        if n >= 3:
-            ax, jx = central_difference(t, self.vx)
-            ay, jy = central_difference(t, self.vy)
-            peak_accel = max(math.hypot(a, b) for a, b in zip(ax, ay))
-            peak_jerk = max(math.hypot(a, b) for a, b in zip(jx, jy))
+        t = np.arange(n) * self.dt
+        v = (
+            np.column_stack([np.frombuffer(self.vx), np.frombuffer(self.vy)])
+            if n
+            else np.zeros((0, 2))
+        )
+        peak_speed, peak_accel, peak_jerk = peaks(t, v)
         obs = self.ctx.obs
         out: dict[str, Any] = {
             "mission": self.mission.name,
@@ -253,8 +257,8 @@ class Run:
             "sim_time_s": round(n * self.dt, 6),
             "wall_time_s": round(time.monotonic() - self.wall_start, 3),
             "ticks": self.ticks,
-            "distance_m": _r(trapezoid_distance(t, speed) if n >= 2 else 0.0),
-            "peak_speed": _r(max(speed, default=0.0)),
+            "distance_m": _r(trapezoid_distance(t, v) if n >= 2 else 0.0),
+            "peak_speed": _r(peak_speed),
             "peak_accel": _r(peak_accel),
             "peak_jerk": _r(peak_jerk),
             "estops": self.ctx.estops,
