@@ -131,7 +131,7 @@ class Run:
                 if self.driver is not None:
                     self.driver.stop()
             self._finish()
-        return RunResult(self.summary(), exit_code, self.jitter)
+        return RunResult(self.final_summary, exit_code, self.jitter)
 
     def _loop(self) -> int:
         deadline = time.monotonic()
@@ -229,7 +229,8 @@ class Run:
 
     def _finish(self) -> None:
         try:
-            self.summary_out.write(self.summary(), force=True)
+            self.final_summary = self.summary()
+            self.summary_out.write(self.final_summary, force=True)
         finally:
             if self.trace:
                 self.trace.close()

@@ -1,0 +1,47 @@
+"""Shared helpers: run a mission on the simulator in-process and read what it recorded."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from waiterbt.mission import load_mission
+from waiterbt.runner import RunOptions, run_mission
+from waiterbt.trace import read_trace
+
+ROOT = Path(__file__).resolve().parent.parent
+MISSIONS = ROOT / "missions"
+
+
+class Ran:
+    """A finished run: its summary, exit code and trace."""
+
+    def __init__(self, result, trace_path: Path):
+        self.summary = result.summary
+        self.exit_code = result.exit_code
+        self.trace = read_trace(trace_path)
+        self.trace_path = trace_path
+
+
+@pytest.fixture
+def run(tmp_path):
+    """``run(mission_path_or_text, **RunOptions fields) -> Ran`` on the simulator."""
+    counter = iter(range(1000))
+
+    def _run(mission: str | Path, **options) -> Ran:
+        n = next(counter)
+        path = Path(mission)
+        if not path.suffix == ".yaml" or "\n" in str(mission):
+            path = tmp_path / f"mission_{n}.yaml"
+            path.write_text(str(mission))
+        trace = tmp_path / f"trace_{n}.csv"
+        summary = tmp_path / f"summary_{n}.json"
+        result = run_mission(
+            load_mission(path), RunOptions(trace=str(trace), summary=str(summary), **options)
+        )
+        assert json.loads(summary.read_text()) == result.summary
+        return Ran(result, trace)
+
+    return _run
