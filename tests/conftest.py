@@ -8,7 +8,7 @@ from pathlib import Path
 import pytest
 
 from waiterbt.mission import load_mission
-from waiterbt.runner import RunOptions, run_mission
+from waiterbt.runner import Run, RunOptions
 from waiterbt.trace import read_trace
 
 ROOT = Path(__file__).resolve().parent.parent
@@ -18,7 +18,8 @@ MISSIONS = ROOT / "missions"
 class Ran:
     """A finished run: its summary, exit code and trace."""
 
-    def __init__(self, result, trace_path: Path):
+    def __init__(self, run: Run, result, trace_path: Path):
+        self.engine_position = run.ctx.motion.position
         self.summary = result.summary
         self.exit_code = result.exit_code
         self.trace = read_trace(trace_path)
@@ -32,16 +33,16 @@ def run(tmp_path):
 
     def _run(mission: str | Path, **options) -> Ran:
         n = next(counter)
-        path = Path(mission)
-        if not path.suffix == ".yaml" or "\n" in str(mission):
+        if isinstance(mission, str) and "\n" in mission:  # mission text, not a path
             path = tmp_path / f"mission_{n}.yaml"
-            path.write_text(str(mission))
+            path.write_text(mission)
+        else:
+            path = Path(mission)
         trace = tmp_path / f"trace_{n}.csv"
         summary = tmp_path / f"summary_{n}.json"
-        result = run_mission(
-            load_mission(path), RunOptions(trace=str(trace), summary=str(summary), **options)
-        )
+        r = Run(load_mission(path), RunOptions(trace=str(trace), summary=str(summary), **options))
+        result = r.execute()
         assert json.loads(summary.read_text()) == result.summary
-        return Ran(result, trace)
+        return Ran(r, result, trace)
 
     return _run

@@ -30,7 +30,7 @@ SUMMARY_FIELDS = {
 
 def test_trace_and_summary_have_the_spec_fields(run):
     ran = run(MISSIONS / "hallway.yaml")
-    assert SUMMARY_FIELDS <= set(ran.summary)
+    assert set(ran.summary) >= SUMMARY_FIELDS
     with ran.trace_path.open() as f:
         header = next(csv.reader(f))
     assert tuple(header) == BASE_COLUMNS + SIM_COLUMNS

@@ -1,0 +1,86 @@
+"""estop_guard: restart, hard stop, resume on a route (the abort mode runs in the hallway)."""
+
+from __future__ import annotations
+
+import math
+
+WALL_AHEAD = """\
+world: box ahead
+robot: {start: [0, 0]}
+objects:
+  - box: {at: [1.35, 0], size: [0.2, 2]}
+"""
+
+
+def _mission(tmp_path, stop: str) -> str:
+    (tmp_path / "ahead.yaml").write_text(WALL_AHEAD)
+    # accelerate never looks for a dock: only the guard can stop it before the box
+    return f"""\
+mission: guard test
+duration: 30
+world: {tmp_path / "ahead.yaml"}
+tree:
+  selector:
+    - estop_guard: {{range: 0.3, stop: {stop}}}
+    - sequence:
+        - accelerate: {{direction: 3}}
+        - wait: {{seconds: 60}}
+"""
+
+
+def _gap(ran) -> float:
+    """Ground-truth gap between the robot's front and the box face at x = 1.25."""
+    return 1.25 - (ran.summary["true_final_pose"][0] + 0.25)
+
+
+def test_emergency_stop_short_of_the_box(run, tmp_path):
+    ran = run(_mission(tmp_path, "emergency"))
+    s = ran.summary
+    assert s["estops"] == 1 and s["collisions"] == 0
+    # triggered below 0.3 m; at 0.1 m/s the emergency stop takes 1.4 cm
+    assert 0.2 < _gap(ran) < 0.3
+    i = ran.trace["event"].index("estop")
+    assert ran.trace["cmd_vx"][i + 1] > 0  # jerk-limited: not zero in one step
+    assert s["peak_accel"] <= 1.0 + 1e-6
+
+
+def test_hard_stop_is_one_step(run, tmp_path):
+    ran = run(_mission(tmp_path, "hard"))
+    i = ran.trace["event"].index("estop")
+    assert ran.trace["cmd_vx"][i - 1] > 0.09 and ran.trace["cmd_vx"][i] == 0.0
+    assert ran.summary["collisions"] == 0
+
+
+CROSSING = """\
+world: crossing
+robot: {start: [0, 0]}
+guests:
+  # walks across the route 1 m ahead, then away: the robot must wait for it
+  - waypoints: {path: [[1.3, 2.5], [1.3, -6.0]], speed: 0.4}
+"""
+
+
+def test_resume_holds_then_lands_on_the_leg_target(run, tmp_path):
+    (tmp_path / "crossing.yaml").write_text(CROSSING)
+    ran = run(f"""\
+mission: route with a crossing guest
+duration: 120
+world: {tmp_path / "crossing.yaml"}
+tree:
+  selector:
+    - estop_guard: {{range: 0.3, mode: resume, clear_for: 1.0}}
+    - sequence:
+        - move: {{by: [3.0, 0]}}
+""")
+    s = ran.summary
+    assert s["status"] == "success"
+    assert s["estops"] >= 1 and s["collisions"] == 0
+    events = [e for row in ran.trace["event"] for e in row.split(";") if e]
+    assert events.count("resume") == s["estops"]
+    # after the hold the same leg resumes towards the same target: the engine lands on it
+    # exactly; the wheels (0.1 s motor lag) are still settling the last fraction of a mm
+    assert math.dist(ran.engine_position, (3.0, 0.0)) < 1e-6
+    assert math.dist(s["true_final_pose"], (3.0, 0.0)) < 1e-3
+    stopped = [i for i, row in enumerate(ran.trace["event"]) if "estop" in row][0]
+    resumed = [i for i, row in enumerate(ran.trace["event"]) if "resume" in row][0]
+    assert (resumed - stopped) * 0.05 >= 1.0  # held at least clear_for
