@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+from dataclasses import replace
 from typing import Any
 
 from py_trees.common import Access, Status
@@ -37,7 +38,7 @@ class Cruise(MotionLeaf):
             exclusive_min=True,
         ),
         Param("dock_radius", "float", "m", 0.2, "dock within this of a goal point", min=0.0),
-        SPEED,
+        replace(SPEED, doc="cruise speed (default: keep the speed accelerate reached)"),
     )
 
     def __init__(self, name: str, dock_range: float, dock_radius: float, speed: float | None):
