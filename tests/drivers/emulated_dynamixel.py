@@ -227,18 +227,27 @@ class EmulatedDynamixelBus:
                 if s in self.servos:
                     self._reply(s, 0, self.servos[s].table[0:2] + self.servos[s].table[6:7])
         elif inst == READ and servo in self.servos:
-            addr, size = int.from_bytes(params[0:2], "little"), int.from_bytes(params[2:4], "little")
+            addr, size = (
+                int.from_bytes(params[0:2], "little"),
+                int.from_bytes(params[2:4], "little"),
+            )
             self._reply(servo, 0, bytes(self.servos[servo].table[addr : addr + size]))
         elif inst == WRITE and servo in self.servos:
             addr = int.from_bytes(params[0:2], "little")
             self._reply(servo, self._write(servo, addr, params[2:]), b"")
         elif inst == SYNC_WRITE:
-            addr, size = int.from_bytes(params[0:2], "little"), int.from_bytes(params[2:4], "little")
+            addr, size = (
+                int.from_bytes(params[0:2], "little"),
+                int.from_bytes(params[2:4], "little"),
+            )
             for k in range(4, len(params), size + 1):
                 if params[k] in self.servos:
                     self._write(params[k], addr, params[k + 1 : k + 1 + size])
         elif inst == SYNC_READ:
-            addr, size = int.from_bytes(params[0:2], "little"), int.from_bytes(params[2:4], "little")
+            addr, size = (
+                int.from_bytes(params[0:2], "little"),
+                int.from_bytes(params[2:4], "little"),
+            )
             for s in params[4:]:
                 if s in self.servos:
                     self._reply(s, 0, bytes(self.servos[s].table[addr : addr + size]))

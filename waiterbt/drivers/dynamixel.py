@@ -153,7 +153,9 @@ class ServoBus:
 
     def ping(self, servo: int) -> int:
         """The servo's model number."""
-        model, result, error = self.call(servo, "ping", lambda: self.packets.ping(self.handler, servo))
+        model, result, error = self.call(
+            servo, "ping", lambda: self.packets.ping(self.handler, servo)
+        )
         self.check(servo, "ping", result, error)
         return model
 

@@ -161,10 +161,12 @@ def ranges_m(frame: Frame, min_range_m: float, max_range_m: float) -> tuple[floa
 
 @dataclass(frozen=True)
 class Reading:
-    """The ranges of one frame (m, sensor 0..7) and when it was received (time.monotonic, s)."""
+    """The ranges of one frame (m, sensor 0..7), the frame itself, and when it was received
+    (time.monotonic, s)."""
 
     ranges_m: tuple[float, ...]
     received_s: float
+    frame: Frame
 
 
 class Multiflex:
@@ -199,22 +201,28 @@ class Multiflex:
     def stats(self) -> ParserStats:
         return self.parser.stats
 
-    def open(self) -> Multiflex:
-        """Open the port, select binary mode and the sensor mask; raise DriverError on failure."""
+    def open(self, configure: bool = True) -> Multiflex:
+        """Open the port and (unless ``configure`` is False: listen only) select binary mode
+        and the sensor mask, checking both ACKs; raise DriverError on failure."""
         try:
             self._serial = serial.serial_for_url(self.port, baudrate=self.baud, timeout=0)
         except (serial.SerialException, OSError, ValueError) as exc:
             raise DriverError(DEVICE, self.port, f"cannot open port: {exc}") from None
+        if not configure:
+            return self
         try:
             self._serial.reset_input_buffer()
             self._configure(binary_mode_command(), CMD_MODE, "binary mode")
-            self._configure(mask_command(self.mask), CMD_MASK, f"sensor mask 0x{self.mask:02X}")
+            rest = self._configure(mask_command(self.mask), CMD_MASK, f"mask 0x{self.mask:02X}")
         except DriverError:
             self.close()
             raise
+        # what followed the last reply is the start of the binary stream
+        self._accept(rest)
         return self
 
-    def _configure(self, packet: bytes, cmd: int, what: str) -> None:
+    def _configure(self, packet: bytes, cmd: int, what: str) -> bytes:
+        """Send a command and wait for its ACK; the bytes received after the ACK."""
         self._write(packet)
         received = bytearray()
         deadline = time.monotonic() + self.ack_timeout_s
@@ -225,13 +233,9 @@ class Multiflex:
                 acknowledged, end = found
                 if not acknowledged:
                     raise DriverError(DEVICE, self.port, f"device refused {what} (NACK)")
-                # frames after the reply are data: hand them to the parser
-                self._accept(received[end:])
-                return
+                return bytes(received[end:])
             time.sleep(0.002)
-        raise DriverError(
-            DEVICE, self.port, f"no reply to {what} within {self.ack_timeout_s:g} s"
-        )
+        raise DriverError(DEVICE, self.port, f"no reply to {what} within {self.ack_timeout_s:g} s")
 
     def poll(self) -> Reading | None:
         """Read the waiting bytes without blocking; return the newest reading so far (or None)."""
@@ -269,7 +273,7 @@ class Multiflex:
             # a sensor we masked off is no data, whatever the device says
             newest = Frame(newest.distances_mm, newest.mask & self.mask)
             ranges = ranges_m(newest, self.min_range_m, self.max_range_m)
-            self.latest = Reading(ranges, time.monotonic())
+            self.latest = Reading(ranges, time.monotonic(), newest)
 
     def _read_available(self) -> bytes:
         if self._serial is None:
