@@ -15,6 +15,7 @@ write (from Write and Sync Write) as ``(servo, address, signed value)``, in orde
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import select
@@ -133,10 +134,8 @@ class EmulatedDynamixelBus:
             self._thread.join(timeout=2.0)
         for fd in (self._master, self._slave):
             if fd is not None:
-                try:
+                with contextlib.suppress(OSError):
                     os.close(fd)
-                except OSError:
-                    pass
         self._master = self._slave = None
 
     def vanish(self) -> None:
@@ -174,6 +173,15 @@ class EmulatedDynamixelBus:
             if bits:
                 s.put(64, 1, 0)
 
+    def wait(self, condition, timeout_s: float = 2.0) -> None:
+        """Wait until ``condition()`` holds: broadcast packets (Sync Write) get no reply, so a
+        test must wait for the emulator to have handled them."""
+        deadline = time.monotonic() + timeout_s
+        while not condition():
+            if time.monotonic() > deadline:
+                raise AssertionError("emulated bus: condition not reached in time")
+            time.sleep(0.002)
+
     def writes_to(self, address: int) -> list[tuple[int, int]]:
         return [(s, v) for s, a, v in self.writes if a == address]
 
@@ -184,10 +192,8 @@ class EmulatedDynamixelBus:
         while not self._stop.is_set():
             ready, _, _ = select.select([self._master], [], [], 0.002)
             if ready:
-                try:
+                with contextlib.suppress(OSError):
                     inbox.extend(os.read(self._master, 4096))
-                except OSError:
-                    pass
                 self._parse(inbox)
             now = time.monotonic()
             with self._lock:
@@ -273,10 +279,8 @@ class EmulatedDynamixelBus:
         error |= self.status_error.get(servo, 0)
         if s.get(70, 1):
             error |= ALERT
-        try:
+        with contextlib.suppress(OSError):
             os.write(self._master, packet(servo, bytes([STATUS, error]) + bytes(params)))
-        except OSError:
-            pass
 
     def _motors(self, dt_s: float, now_s: float) -> None:
         quiet_s = now_s - self._last_packet_s

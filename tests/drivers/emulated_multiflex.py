@@ -14,6 +14,7 @@ Its own CRC-8 is written out here on purpose, independent of the driver's.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import os
 import select
@@ -109,10 +110,8 @@ class EmulatedMultiflex:
             self._thread.join(timeout=2.0)
         for fd in (self._master, self._slave):
             if fd is not None:
-                try:
+                with contextlib.suppress(OSError):
                     os.close(fd)
-                except OSError:
-                    pass
         self._master = self._slave = None
 
     def inject(self, data: bytes) -> None:
@@ -138,10 +137,8 @@ class EmulatedMultiflex:
             wait = max(0.0, min(0.005, next_frame - time.monotonic()))
             ready, _, _ = select.select([self._master], [], [], wait)
             if ready:
-                try:
+                with contextlib.suppress(OSError):  # nobody has the slave open yet
                     inbox.extend(os.read(self._master, 1024))
-                except OSError:
-                    pass  # nobody has the slave open yet
                 self._handle(inbox)
             with self._lock:
                 pending, self._pending = bytes(self._pending), bytearray()

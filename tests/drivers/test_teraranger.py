@@ -198,12 +198,10 @@ def test_terabee_frame_through_the_pty():
 
 
 def test_nack_and_silence_at_start_are_driver_errors():
-    with EmulatedMultiflex(ack=False) as device:
-        with pytest.raises(DriverError, match="refused binary mode"):
-            Multiflex(device.port).open()
-    with EmulatedMultiflex(answer=False) as device:
-        with pytest.raises(DriverError, match="no reply to binary mode"):
-            Multiflex(device.port, ack_timeout_s=0.2).open()
+    with EmulatedMultiflex(ack=False) as device, pytest.raises(DriverError, match="refused"):
+        Multiflex(device.port).open()
+    with EmulatedMultiflex(answer=False) as device, pytest.raises(DriverError, match="no reply"):
+        Multiflex(device.port, ack_timeout_s=0.2).open()
 
 
 @pytest.mark.parametrize(

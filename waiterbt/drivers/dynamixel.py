@@ -251,7 +251,7 @@ class WheelBase:
         self.velocity = (0.0, 0.0)  # start frame, m/s, from the last sense()
         self.last_goal: dict[int, int] = {}
         self._last_sense_s: float | None = None
-        self._torque = False
+        self._verified: list[int] = []  # servos whose model was checked: the only ones halted
 
     def open(self) -> WheelBase:
         self.bus.open()
@@ -277,6 +277,7 @@ class WheelBase:
         model = bus.ping(servo)
         if model != MODEL_MX106_2:
             raise bus.fail(servo, f"model {model} is not an MX-106(2.0) ({MODEL_MX106_2})")
+        self._verified.append(servo)
         limit = to_signed32(bus.read(servo, ADDR_VELOCITY_LIMIT, 4))
         if limit <= 0:
             raise bus.fail(servo, f"Velocity Limit is {limit}: the wheel cannot turn")
@@ -286,7 +287,6 @@ class WheelBase:
         bus.write(servo, ADDR_BUS_WATCHDOG, 1, 0)  # clears a latched watchdog error
         bus.write(servo, ADDR_GOAL_VELOCITY, 4, 0)
         bus.write(servo, ADDR_TORQUE_ENABLE, 1, 1)
-        self._torque = True
 
     def goal_units(self, vx: float, vy: float, wz: float = 0.0) -> dict[int, int]:
         """Goal Velocity per servo for a body velocity (m/s, rad/s), after saturation."""
@@ -327,19 +327,20 @@ class WheelBase:
 
     def zero(self) -> None:
         """Best effort: command zero velocity; never raises."""
+        if not self._verified:
+            return
         with contextlib.suppress(Exception):
-            self.bus.sync_write(ADDR_GOAL_VELOCITY, 4, dict.fromkeys(self.ids, 0))
-            self.last_goal = dict.fromkeys(self.ids, 0)
+            self.bus.sync_write(ADDR_GOAL_VELOCITY, 4, dict.fromkeys(self._verified, 0))
+            self.last_goal = dict.fromkeys(self._verified, 0)
 
     def halt(self) -> None:
         """Best effort: zero velocity, then torque off on every servo; never raises."""
         if not self.bus.is_open:
             return
         self.zero()
-        for servo in self.ids:
+        for servo in self._verified:
             with contextlib.suppress(Exception):
                 self.bus.write(servo, ADDR_TORQUE_ENABLE, 1, 0)
-        self._torque = False
 
     def close(self) -> None:
         """Halt and release the port. Safe to call twice."""

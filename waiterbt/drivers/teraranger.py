@@ -10,6 +10,7 @@ so a control tick never waits on the sensor.
 
 from __future__ import annotations
 
+import contextlib
 import math
 import time
 from dataclasses import dataclass
@@ -260,10 +261,8 @@ class Multiflex:
     def close(self) -> None:
         """Release the port. Safe to call twice."""
         if self._serial is not None:
-            try:
+            with contextlib.suppress(serial.SerialException, OSError):
                 self._serial.close()
-            except (serial.SerialException, OSError):
-                pass
             self._serial = None
 
     def _accept(self, data: bytes | bytearray) -> None:
