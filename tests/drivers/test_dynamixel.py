@@ -255,9 +255,7 @@ def test_hardware_alert_is_read_out_and_named():
         try:
             base.drive(0.1, 0.0)
             bus.set_hardware_error(3, 0x24)
-            with pytest.raises(
-                DriverError, match=r"servo 3: hardware alert: overheating, overload"
-            ):
+            with pytest.raises(DriverError, match="servo 3: hardware alert: overheating, overload"):
                 base.sense()
             assert all(bus.goal(s) == 0 for s in (1, 2, 3))
         finally:
