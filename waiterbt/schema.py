@@ -182,7 +182,8 @@ class Reader:
             return None
         # values come back in the declared unit (SI for m, s, m/s ...; degrees for deg)
         declared = UNITS[param.unit][1] if param.unit else 1.0
-        converted = number * factor / declared
+        # the same unit passes through untouched: 120 deg must stay 120.0, not 119.99999999999999
+        converted = number if factor == declared else number * factor / declared
         return converted if self._in_range(converted, param, mark, what) else None
 
     def _in_range(self, value: float, param: Param, mark: Mark, what: str) -> bool:
