@@ -1,15 +1,172 @@
-"""waiterbt probe (not available yet: issue 6)."""
+"""Bring-up checks of the real devices, one at a time.
+
+    waiterbt probe ir --port /dev/ttyACM0 [--count N] [--json]
+    waiterbt probe base --port /dev/ttyUSB0 [--baud B] [--ids 1,2,3] [--json]
+
+``ir`` puts the Multiflex in binary mode, prints N frames of ranges (m; inf: nothing seen,
+-inf: too close, nan: no data) as they arrive, then the parser's counters. ``base`` pings
+each wheel servo and prints its model, firmware, voltage, temperature, hardware error status,
+torque and operating mode; it changes nothing on the servos. A device fault is one line on
+stderr and exit 3; bad options exit 2.
+"""
 
 from __future__ import annotations
 
 import argparse
+import json
+import math
+import time
+from typing import Any
 
-from waiterbt.errors import UsageError
+from waiterbt.drivers import dynamixel as dx
+from waiterbt.drivers.teraranger import DEVICE, Multiflex, Reading
+from waiterbt.errors import DriverError, UsageError
+from waiterbt.robot import DEFAULT
+
+FRAME_TIMEOUT_S = 1.0
+MODES = {0: "current", 1: "velocity", 3: "position", 4: "extended position", 16: "PWM"}
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("args", nargs="*", help=argparse.SUPPRESS)
+    parser.add_argument("device", choices=("ir", "base"), help="the IR array or the wheel servos")
+    parser.add_argument("--port", help="serial port or pyserial URL (default: the profile's)")
+    parser.add_argument("--baud", type=int, help="baud rate (default: 115200 ir, 57600 base)")
+    parser.add_argument("--count", default="10", help="ir: frames to read (default 10)")
+    parser.add_argument("--ids", default="1,2,3", help="base: servo IDs (default 1,2,3)")
+    parser.add_argument("--json", action="store_true", help="print one JSON object at the end")
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UsageError("'waiterbt probe' is not implemented yet (issue 6)")
+    if args.device == "ir":
+        return _probe_ir(args)
+    return _probe_base(args)
+
+
+def _probe_ir(args: argparse.Namespace) -> int:
+    count = _positive_int(args.count, "--count")
+    port = args.port or DEFAULT.ir.port
+    sensor = Multiflex(
+        port,
+        args.baud or DEFAULT.ir.baud,
+        min_range_m=DEFAULT.ir.min_range_m,
+        max_range_m=DEFAULT.ir.max_range_m,
+    )
+    frames: list[dict[str, Any]] = []
+    sensor.open()
+    try:
+        reading = sensor.wait_first(FRAME_TIMEOUT_S)
+        start = reading.received_s
+        while True:
+            row = {
+                "t": round(reading.received_s - start, 4),
+                "ranges": [_finite_or_text(r) for r in reading.ranges_m],
+                "mm": list(reading.frame.distances_mm),
+                "mask": reading.frame.mask,
+            }
+            frames.append(row)
+            if not args.json:
+                print(f"{row['t']:7.3f} s  " + " ".join(f"{_fmt(r):>6}" for r in reading.ranges_m))
+            if len(frames) == count:
+                break
+            reading = _next_reading(sensor)
+    finally:
+        sensor.close()
+    counters = vars(sensor.stats).copy()
+    if args.json:
+        print(
+            json.dumps(
+                {"device": "multiflex", "port": port, "frames": frames, "counters": counters}
+            )
+        )
+    else:
+        print(", ".join(f"{k.replace('_', ' ')} {v}" for k, v in counters.items()))
+    return 0
+
+
+def _next_reading(sensor: Multiflex) -> Reading:
+    """Poll until a newer frame arrives; DriverError after FRAME_TIMEOUT_S without one."""
+    before = sensor.stats.frames
+    deadline = time.monotonic() + FRAME_TIMEOUT_S
+    while (reading := sensor.poll()) is None or sensor.stats.frames == before:
+        if time.monotonic() > deadline:
+            raise DriverError(DEVICE, sensor.port, f"no valid frame for {FRAME_TIMEOUT_S:g} s")
+        time.sleep(0.002)
+    return reading
+
+
+def _probe_base(args: argparse.Namespace) -> int:
+    ids = _ids(args.ids)
+    port = args.port or DEFAULT.wheels.port
+    bus = dx.ServoBus(port, args.baud or DEFAULT.wheels.baud).open()
+    servos = []
+    try:
+        for servo in ids:
+            info = _servo_info(bus, servo)
+            servos.append(info)
+            if not args.json:
+                print(_servo_line(info))
+    finally:
+        bus.close()
+    if args.json:
+        print(json.dumps({"device": "dynamixel", "port": port, "servos": servos}))
+    return 0
+
+
+def _servo_info(bus: dx.ServoBus, servo: int) -> dict[str, Any]:
+    """What one servo reports; reads only, so a probe never moves a wheel."""
+    model = bus.ping(servo, alert_ok=True)
+    info: dict[str, Any] = {"id": servo, "model": model, "mx106_2": model == dx.MODEL_MX106_2}
+    if info["mx106_2"]:
+        info.update(
+            firmware=bus.read(servo, dx.ADDR_FIRMWARE, 1, alert_ok=True),
+            voltage_v=bus.read(servo, dx.ADDR_PRESENT_VOLTAGE, 2, alert_ok=True) / 10.0,
+            temperature_c=bus.read(servo, dx.ADDR_PRESENT_TEMPERATURE, 1, alert_ok=True),
+            hardware_error=bus.read(servo, dx.ADDR_HARDWARE_ERROR, 1, alert_ok=True),
+            torque=bool(bus.read(servo, dx.ADDR_TORQUE_ENABLE, 1, alert_ok=True)),
+            mode=MODES.get(bus.read(servo, dx.ADDR_OPERATING_MODE, 1, alert_ok=True), "other"),
+        )
+    return info
+
+
+def _servo_line(info: dict[str, Any]) -> str:
+    if not info["mx106_2"]:
+        return f"servo {info['id']}: model {info['model']} (not an MX-106(2.0))"
+    bits = info["hardware_error"]
+    error = dx.hardware_error_text(bits) if bits else "none"
+    return (
+        f"servo {info['id']}: MX-106(2.0) model {info['model']}, firmware {info['firmware']}, "
+        f"{info['voltage_v']:.1f} V, {info['temperature_c']} C, hardware error {error}, "
+        f"torque {'on' if info['torque'] else 'off'}, {info['mode']} mode"
+    )
+
+
+def _positive_int(text: str, option: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        value = 0
+    if value < 1:
+        raise UsageError(f"{option} must be a positive integer, not '{text}'")
+    return value
+
+
+def _ids(text: str) -> list[int]:
+    try:
+        ids = [int(part) for part in text.split(",")]
+    except ValueError:
+        ids = []
+    if not ids or any(not 0 <= i <= 252 for i in ids) or len(set(ids)) != len(ids):
+        raise UsageError(f"--ids must be different servo IDs 0..252 like 1,2,3, not '{text}'")
+    return ids
+
+
+def _finite_or_text(value: float) -> float | str:
+    return value if math.isfinite(value) else _fmt(value)
+
+
+def _fmt(value: float) -> str:
+    if math.isnan(value):
+        return "nan"
+    if math.isinf(value):
+        return "inf" if value > 0 else "-inf"
+    return f"{value:.3f}"

@@ -151,12 +151,12 @@ class ServoBus:
             name = STATUS_ERRORS.get(error & 0x7F, f"error 0x{error:02X}")
             raise self.fail(servo, f"{what}: {name}")
 
-    def ping(self, servo: int) -> int:
-        """The servo's model number."""
+    def ping(self, servo: int, alert_ok: bool = False) -> int:
+        """The servo's model number (``alert_ok``: a hardware alert is not an error here)."""
         model, result, error = self.call(
             servo, "ping", lambda: self.packets.ping(self.handler, servo)
         )
-        self.check(servo, "ping", result, error)
+        self.check(servo, "ping", result, error & ~ALERT_BIT if alert_ok else error)
         return model
 
     def read(self, servo: int, address: int, size: int, alert_ok: bool = False) -> int:
