@@ -1,4 +1,6 @@
 import math
+import subprocess
+import sys
 import time
 from dataclasses import replace
 
@@ -312,3 +314,22 @@ def test_close_zeroes_and_torques_off():
         assert bus.writes[-3:] == [(1, 64, 0), (2, 64, 0), (3, 64, 0)]
         base.close()  # safe twice
         assert not base.bus.is_open
+
+
+def test_forgotten_close_still_torques_off_at_interpreter_exit():
+    script = (
+        "import sys\n"
+        "from waiterbt.drivers.dynamixel import WheelBase\n"
+        "from waiterbt.robot import WheelConfig\n"
+        "base = WheelBase(WheelConfig(port=sys.argv[1], watchdog_s=0)).open()\n"
+        "base.drive(0.1, 0.0)\n"
+        "base.sense()  # a reply: the drive above has been handled\n"
+    )
+    with EmulatedDynamixelBus() as bus:
+        done = subprocess.run(
+            [sys.executable, "-c", script, bus.port], capture_output=True, text=True, timeout=30
+        )
+        assert done.returncode == 0, done.stderr
+        bus.wait(lambda: bus.writes[-1:] == [(3, 64, 0)])
+        assert sync_writes(bus)[-1] == {1: 0, 2: 0, 3: 0}
+        assert all(bus.register(s, 64) == 0 for s in (1, 2, 3))
