@@ -271,3 +271,14 @@ def test_loop_url_accepts_any_serial_exception_as_port_lost(monkeypatch):
         sensor.poll()
     sensor.close()
     sensor.close()
+
+
+def test_a_late_poll_still_delivers_the_newest_frame():
+    sensor = Multiflex("loop://", min_range_m=0.01).open(configure=False)
+    try:
+        old = encode_frame([100] * 8)
+        sensor._serial.write(old * 500 + encode_frame([200] * 8))  # 10 kB queued up
+        assert sensor.poll().frame.distances_mm == (200,) * 8
+        assert sensor.stats.frames == 501
+    finally:
+        sensor.close()

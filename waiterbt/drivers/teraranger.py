@@ -278,7 +278,14 @@ class Multiflex:
         if self._serial is None:
             raise DriverError(DEVICE, self.port, "port is not open")
         try:
-            return self._serial.read(4096)
+            # drain everything waiting, so the newest frame really is the newest one sent
+            data = bytearray()
+            for _ in range(64):
+                chunk = self._serial.read(4096)
+                data.extend(chunk)
+                if len(chunk) < 4096:
+                    break
+            return bytes(data)
         except (serial.SerialException, OSError) as exc:
             raise DriverError(DEVICE, self.port, f"port lost: {exc}") from None
 
