@@ -273,12 +273,25 @@ def test_loop_url_accepts_any_serial_exception_as_port_lost(monkeypatch):
     sensor.close()
 
 
+class QueuedPort:
+    """Bytes that piled up while the control loop was late (loop:// holds only 4 kB)."""
+
+    def __init__(self, data: bytes):
+        self.data = bytearray(data)
+
+    def read(self, size: int) -> bytes:
+        chunk = bytes(self.data[:size])
+        del self.data[:size]
+        return chunk
+
+    def close(self) -> None:
+        pass
+
+
 def test_a_late_poll_still_delivers_the_newest_frame():
     sensor = Multiflex("loop://", min_range_m=0.01).open(configure=False)
-    try:
-        old = encode_frame([100] * 8)
-        sensor._serial.write(old * 500 + encode_frame([200] * 8))  # 10 kB queued up
-        assert sensor.poll().frame.distances_mm == (200,) * 8
-        assert sensor.stats.frames == 501
-    finally:
-        sensor.close()
+    sensor._serial.close()
+    sensor._serial = QueuedPort(encode_frame([100] * 8) * 500 + encode_frame([200] * 8))
+    assert sensor.poll().frame.distances_mm == (200,) * 8
+    assert sensor.stats.frames == 501
+    sensor.close()
