@@ -1,0 +1,79 @@
+"""A whole mission on the hardware driver, against emulated devices on ptys.
+
+The emulated Dynamixel bus turns Goal Velocity into Present Velocity with a motor lag; a small
+plant here integrates the robot's pose from those wheel speeds and ray-casts the simulator's
+hallway from it, and the emulated Multiflex streams those ranges as binary frames. So the
+real serial drivers, the real-time runner and the mission close the loop over real bytes.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import threading
+
+import numpy as np
+
+from tests.conftest import MISSIONS
+from tests.drivers.emulated_robot import emulated_robot
+from waiterbt.cli import main
+from waiterbt.drivers.dynamixel import units_to_rad_s
+from waiterbt.kinematics import forward_matrix
+from waiterbt.robot import DEFAULT
+from waiterbt.sim.geometry import build_scene
+from waiterbt.sim.raycast import IRArray
+from waiterbt.sim.world import load_world
+
+WORLD = MISSIONS / "worlds" / "hallway_1.2.yaml"
+
+
+class Plant:
+    """The robot's true pose, moved by the emulated wheels, and its IR view of the world."""
+
+    def __init__(self):
+        self.world = load_world(WORLD)
+        self.ir = IRArray(DEFAULT.ir, DEFAULT.radius_m, build_scene(self.world))
+        w = DEFAULT.wheels
+        self.forward = forward_matrix(w.angles_rad, w.radius_m, w.base_m)
+        self.pose = np.array(self.world.start, dtype=float)
+        self.bus = None
+        self.last_t: float | None = None
+        self.lock = threading.Lock()
+        self.none = np.zeros((0, 2)), np.zeros(0)
+
+    def ranges(self, t: float) -> list[float]:
+        with self.lock:
+            if self.bus is not None and self.last_t is not None:
+                wheels = [units_to_rad_s(self.bus.present(i)) for i in DEFAULT.wheels.ids]
+                vx, vy, _ = self.forward @ np.array(wheels)
+                self.pose += np.array([vx, vy]) * (t - self.last_t)
+            self.last_t = t
+            return [float(r) for r in self.ir.true_ranges(*self.pose, *self.none)]
+
+
+def test_hallway_mission_on_the_hardware_driver(tmp_path, capsys):
+    plant = Plant()
+    summary = tmp_path / "summary.json"
+    with emulated_robot(tmp_path, ranges=plant.ranges, rate_hz=50.0) as robot:
+        plant.bus = robot.bus
+        code = main([
+            "run", str(MISSIONS / "hallway.yaml"), "--driver", "hardware",
+            "--robot", str(robot.path), "--world", str(WORLD),
+            "--summary", str(summary), "--quiet",
+        ])  # fmt: skip
+        err = capsys.readouterr().err
+        assert code == 0, err
+        # closed cleanly: zero goal and torque off on every wheel
+        for servo in DEFAULT.wheels.ids:
+            assert robot.bus.goal(servo) == 0
+            assert robot.bus.register(servo, 64) == 0
+    s = json.loads(summary.read_text())
+    assert s["driver"] == "hardware" and s["status"] == "success"
+    assert s["docks"] == 1 and s["estops"] == 0
+    assert "true_final_pose" not in s  # a real robot has no ground truth
+    # the plant's true pose: docked short of box 3 (face at x = 2.2 in the world)
+    gap = 2.2 - (plant.pose[0] + DEFAULT.radius_m)
+    assert 0.3 <= gap <= 0.8, gap
+    # odometry from the wheels agrees with the plant
+    assert math.isclose(s["final_pose"][0], plant.pose[0] - plant.world.start[0], abs_tol=0.02)
+    assert s["tick_jitter_s"]["p50"] < 0.02
