@@ -77,3 +77,36 @@ def test_hallway_mission_on_the_hardware_driver(tmp_path, capsys):
     # odometry from the wheels agrees with the plant
     assert math.isclose(s["final_pose"][0], plant.pose[0] - plant.world.start[0], abs_tol=0.02)
     assert s["tick_jitter_s"]["p50"] < 0.02
+
+
+def test_silent_sensor_mid_mission_stops_the_robot_and_exits_3(tmp_path, capsys):
+    plant = Plant()
+    summary, trace = tmp_path / "summary.json", tmp_path / "trace.csv"
+    with emulated_robot(tmp_path, ranges=plant.ranges, rate_hz=50.0) as robot:
+        plant.bus = robot.bus
+
+        def silence() -> None:
+            robot.ir.silent = True
+
+        timer = threading.Timer(4.0, silence)  # the robot is moving by then
+        timer.start()
+        try:
+            code = main([
+                "run", str(MISSIONS / "hallway.yaml"), "--driver", "hardware",
+                "--robot", str(robot.path), "--world", str(WORLD),
+                "--summary", str(summary), "--trace", str(trace), "--quiet",
+            ])  # fmt: skip
+        finally:
+            timer.cancel()
+        err = capsys.readouterr().err.strip().splitlines()
+        assert code == 3
+        assert (
+            len(err) == 1 and err[0].startswith("waiterbt run: error: ") and "multiflex" in err[0]
+        )
+        assert "no valid frame" in err[0]
+        for servo in DEFAULT.wheels.ids:
+            assert robot.bus.goal(servo) == 0
+    s = json.loads(summary.read_text())
+    assert s["status"] == "fault"
+    rows = trace.read_text().splitlines()
+    assert len(rows) - 1 == s["ticks"] >= 60
