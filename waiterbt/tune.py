@@ -1,0 +1,249 @@
+"""Tune a mission's acceleration and jerk for the glass it carries (``waiterbt tune``).
+
+The search runs the mission itself in the simulator, with the robot profile's motor lag and
+glass (or a glass given on the command line), and measures the peak slosh from the simulator's
+truth. The speed is left as the mission sets it (it is capped by the robot already); the search
+is over ``accel`` (m/s²) and ``jerk`` (m/s³) on geometric grids, plus the slosh-tuned jerk
+(:func:`slosh_jerk`) for every acceleration of the grid. The best pair is the one with the
+shortest route time (missions that end) or the longest distance covered in ``roam_s`` seconds
+(open-ended missions, such as cocktail), among those whose peak slosh stays below ``margin``
+times the freeboard and whose run does not fail, spill or collide.
+
+:func:`write_limits` puts the result into the mission file's text, editing only the ``accel``
+and ``jerk`` values of its ``limits:`` (inserting them, or the ``limits:`` line, if absent), so
+every other line and comment is kept.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, replace
+
+import yaml
+
+from waiterbt.drivers.sim import SimDriver
+from waiterbt.mission import Mission
+from waiterbt.motion import Limits
+from waiterbt.robot import RobotProfile, load_robot
+from waiterbt.sim.world import load_world
+from waiterbt.slosh import Glass
+
+#: simulated seconds a mission without an end (no duration or a roam) is run for when tuning
+ROAM_S = 120.0
+#: a mission that ends is given at most this many times its time at the current limits
+ROUTE_SLACK = 4.0
+
+
+def slosh_jerk(accel: float, speed: float, glass: Glass, max_jerk: float = math.inf) -> float:
+    """The slosh-tuned jerk (m/s³): its jerk phase lasts ``k`` slosh periods of ``glass``.
+
+    The phase ``tau = k * T1`` uses the smallest whole ``k >= 1`` for which the jerk stays at
+    most ``max_jerk``. When the speed change ``speed`` allows the acceleration ``accel`` to be
+    reached (``speed >= accel * tau``) the jerk is ``accel / tau``; otherwise the profile's
+    acceleration peaks below ``accel`` and the jerk is ``speed / tau²``, which makes that
+    shorter, triangular phase last ``tau`` too (MOTION.md sections 1 and 2).
+    """
+    period = glass.period_s
+    k = 1
+    while True:
+        tau = k * period
+        jerk = accel / tau if speed >= accel * tau else speed / (tau * tau)
+        if jerk <= max_jerk or k >= 1000:
+            return jerk
+        k += 1
+
+
+@dataclass(frozen=True)
+class Trial:
+    """One simulated run at ``limits``: what the search compares."""
+
+    limits: Limits
+    slosh_peak_ratio: float
+    time_s: float  # simulated time to the tree's end (or the roam's length)
+    distance_m: float  # true distance travelled
+    status: str  # the runner's status: success, completed, failure, ...
+    spilled: bool
+    collisions: int
+    slosh_tuned: bool = False
+
+    @property
+    def pace(self) -> float:
+        """Distance per simulated second, m/s (the roam's figure of merit)."""
+        return self.distance_m / self.time_s if self.time_s > 0 else 0.0
+
+
+@dataclass(frozen=True)
+class TuneResult:
+    start: Trial  # the mission's own limits
+    best: Trial | None  # None when no candidate kept the slosh under the margin
+    trials: tuple[Trial, ...]
+    ends: bool  # whether the mission's route ends (compare times) or roams (compare pace)
+    margin: float
+    glass: Glass
+
+    @property
+    def saved_s(self) -> float:
+        """Route time saved against the starting limits (s; 0 for roams or no result)."""
+        if self.best is None or not self.ends:
+            return 0.0
+        return self.start.time_s - self.best.time_s
+
+
+def mission_glass(mission: Mission, **override: float) -> Glass:
+    """The glass of the mission's robot, with fields overridden (``radius_m=0.045``...)."""
+    glass = Glass.from_config(load_robot(mission.robot_path).glass)
+    return replace(glass, **override)
+
+
+def trial(
+    mission: Mission,
+    limits: Limits,
+    glass: Glass,
+    duration_s: float | None,
+    seed: int | None = None,
+    slosh_tuned: bool = False,
+) -> Trial:
+    """Run ``mission`` at ``limits`` in the simulator with ``glass`` on the tray."""
+    from waiterbt.runner import Run, RunOptions
+
+    robot: RobotProfile = load_robot(mission.robot_path)
+    robot = replace(
+        robot,
+        glass=replace(
+            robot.glass,
+            radius_m=glass.radius_m,
+            fill_m=glass.fill_m,
+            freeboard_m=glass.freeboard_m,
+            damping=glass.damping,
+        ),
+    )
+    world = load_world(mission.world_path) if mission.world_path else None
+    seed = mission.seed if seed is None else seed
+    run_mission = replace(mission, limits=limits)
+    options = RunOptions(seed=seed, duration_s=duration_s)
+    run = Run(run_mission, options, driver=SimDriver.open(robot, world, seed))
+    result = run.execute()
+    s = result.summary
+    time_s = s["sim_time_s"]
+    return Trial(
+        limits=limits,
+        slosh_peak_ratio=float(s["slosh_peak_ratio"] or 0.0),
+        time_s=float(time_s),
+        distance_m=float(s.get("true_distance_m") or 0.0),
+        status=s["status"],
+        spilled=bool(s["spilled"]),
+        collisions=int(s["collisions"]),
+        slosh_tuned=slosh_tuned,
+    )
+
+
+def geometric(lo: float, hi: float, n: int) -> list[float]:
+    """``n`` values from ``lo`` to ``hi`` with a constant ratio (``n == 1``: ``hi``)."""
+    if n <= 1:
+        return [hi]
+    r = (hi / lo) ** (1.0 / (n - 1))
+    return [lo * r**i for i in range(n)]
+
+
+def tune(
+    mission: Mission,
+    glass: Glass | None = None,
+    margin: float = 0.5,
+    accels: list[float] | None = None,
+    jerks: list[float] | None = None,
+    roam_s: float = ROAM_S,
+    seed: int | None = None,
+) -> TuneResult:
+    """Search the accel and jerk giving the fastest run with peak slosh < ``margin`` x freeboard.
+
+    Default grids: accel 0.05-2 m/s² (9 values), jerk 0.05-10 m/s³ (9 values), each
+    acceleration also with its slosh-tuned jerk: 90 runs. A mission with a ``duration`` runs
+    for ``min(duration, roam_s)`` and is compared by distance per second; one without runs to
+    its end (at most :data:`ROUTE_SLACK` times its time at the starting limits, and 600 s).
+    """
+    glass = glass or mission_glass(mission)
+    accels = accels or geometric(0.05, 2.0, 9)
+    jerks = jerks or geometric(0.05, 10.0, 9)
+    ends = mission.duration_s is None
+    duration = None if ends else min(mission.duration_s, roam_s)
+    if ends:
+        start = trial(mission, mission.limits, glass, 600.0, seed)
+        duration = min(600.0, max(ROUTE_SLACK * start.time_s, 10.0))
+    else:
+        start = trial(mission, mission.limits, glass, duration, seed)
+    speed = mission.limits.speed
+    trials = []
+    for a in accels:
+        candidates = [(j, False) for j in jerks] + [(slosh_jerk(a, speed, glass), True)]
+        for j, tuned in candidates:
+            limits = Limits(speed, a, j)
+            trials.append(trial(mission, limits, glass, duration, seed, tuned))
+    ok = [t for t in (start, *trials) if _acceptable(t, margin, ends)]
+    if ends:
+        best = min(ok, key=lambda t: (t.time_s, -t.limits.accel), default=None)
+    else:
+        best = max(ok, key=lambda t: (t.pace, -t.slosh_peak_ratio), default=None)
+    return TuneResult(start, best, tuple(trials), ends, margin, glass)
+
+
+def _acceptable(t: Trial, margin: float, ends: bool) -> bool:
+    if t.slosh_peak_ratio >= margin or t.spilled or t.collisions:
+        return False
+    return t.status == "success" if ends else t.status in ("success", "completed")
+
+
+# --- writing the limits into the mission file -----------------------------------------------
+
+
+def write_limits(text: str, accel: float, jerk: float) -> str:
+    """The mission text with ``limits.accel`` and ``limits.jerk`` set; nothing else changes.
+
+    Values are replaced where they are written; missing keys are added to the ``limits:``
+    mapping (flow or block style), and a missing ``limits:`` is added as a line before the
+    first top-level key after ``mission:``. ``text`` must be a mission that parsed.
+    """
+    new = {"accel": _num(accel), "jerk": _num(jerk)}
+    root = yaml.compose(text, Loader=yaml.SafeLoader)
+    if not isinstance(root, yaml.MappingNode):
+        raise ValueError("a mission file is a mapping")
+    limits = next((v for k, v in root.value if k.value == "limits"), None)
+    edits: list[tuple[int, int, str]] = []  # (start, end, replacement), applied from the end
+    if limits is None:
+        keys = [k for k, _ in root.value]
+        after = next((k for k in keys if k.value == "mission"), keys[0])
+        nxt = keys[keys.index(after) + 1] if keys.index(after) + 1 < len(keys) else None
+        at = _line_start(text, nxt.start_mark.index) if nxt else len(text)
+        line = f"limits: {{accel: {new['accel']}, jerk: {new['jerk']}}}\n"
+        edits.append((at, at, line))
+    elif isinstance(limits, yaml.MappingNode):
+        present = {k.value: v for k, v in limits.value}
+        missing = [key for key in new if key not in present]
+        for key, value_node in present.items():
+            if key in new:
+                edits.append((value_node.start_mark.index, value_node.end_mark.index, new[key]))
+        if missing and limits.flow_style:
+            close = text.rindex("}", limits.start_mark.index, limits.end_mark.index)
+            sep = ", " if limits.value else ""
+            edits.append((close, close, sep + ", ".join(f"{k}: {new[k]}" for k in missing)))
+        elif missing:
+            first = limits.value[0][0].start_mark
+            indent = " " * first.column
+            body = "".join(f"{k}: {new[k]}\n{indent}" for k in missing)
+            edits.append((first.index, first.index, body))
+    else:  # limits: with no mapping (null): write one in its place
+        at, end = limits.start_mark.index, limits.end_mark.index
+        edits.append((at, end, f"{{accel: {new['accel']}, jerk: {new['jerk']}}}"))
+        if at == end:  # "limits:" with nothing after it
+            edits[-1] = (at, end, f" {{accel: {new['accel']}, jerk: {new['jerk']}}}")
+    for start, end, replacement in sorted(edits, reverse=True):
+        text = text[:start] + replacement + text[end:]
+    return text
+
+
+def _line_start(text: str, index: int) -> int:
+    return text.rfind("\n", 0, index) + 1
+
+
+def _num(value: float) -> str:
+    """A short, exact-enough decimal for a limit (4 significant digits)."""
+    return f"{float(f'{value:.4g}'):g}"
