@@ -176,7 +176,7 @@ def candidates(family: str, n: int) -> list[Limits]:
         return [Limits(v, a, 1e6) for a in geometric(0.05, 4.0, 2 * n)]
     if family == "seed":
         return [Limits(v, 1.0, j) for j in geometric(0.05, 40.0, 2 * n)]
-    return [Limits(v, a, j) for a in geometric(0.05, 4.0, n) for j in geometric(0.05, 40.0, n)]
+    return [Limits(v, a, j) for a in geometric(0.05, 4.0, 2 * n) for j in geometric(0.2, 40.0, n)]
 
 
 def describe(family: str, lim: Limits, glass: Glass) -> str:
@@ -195,7 +195,7 @@ def describe(family: str, lim: Limits, glass: Glass) -> str:
 def part_b(n: int, margin: float = 0.5) -> list[str]:
     lines = [
         "",
-        f"Grid search (geometric, {2 * n} values per 1-D family, {n} x {n} for optimal), "
+        f"Grid search (geometric, {2 * n} values per 1-D family, {2 * n} x {n} for optimal), "
         f"peak slosh < {margin:g} x freeboard, speed capped at {ROBOT_SPEED:g} m/s:",
         "",
         "| route | glass | profile | best limits | time s | peak slosh / freeboard | residual mm |",

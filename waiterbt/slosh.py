@@ -81,6 +81,25 @@ class Glass:
         return a, b
 
 
+def slosh_jerk(accel: float, speed: float, glass: Glass, max_jerk: float = math.inf) -> float:
+    """The slosh-tuned jerk (m/s³): its jerk phase lasts ``k`` slosh periods of ``glass``.
+
+    The phase ``tau = k * T1`` uses the smallest whole ``k >= 1`` for which the jerk stays at
+    most ``max_jerk``. When the speed change ``speed`` allows the acceleration ``accel`` to be
+    reached (``speed >= accel * tau``) the jerk is ``accel / tau``; otherwise the profile's
+    acceleration peaks below ``accel`` and the jerk is ``speed / tau²``, which makes that
+    shorter, triangular phase last ``tau`` too (MOTION.md sections 1 and 2).
+    """
+    period = glass.period_s
+    k = 1
+    while True:
+        tau = k * period
+        jerk = accel / tau if speed >= accel * tau else speed / (tau * tau)
+        if jerk <= max_jerk or k >= 1000:
+            return jerk
+        k += 1
+
+
 def simulate_slosh(t: np.ndarray, ax: np.ndarray, ay: np.ndarray, glass: Glass) -> np.ndarray:
     """The rise in metres at every sample of a whole acceleration trace (glass at rest at t[0]).
 

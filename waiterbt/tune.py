@@ -7,7 +7,8 @@ is over ``accel`` (m/s²) and ``jerk`` (m/s³) on geometric grids, plus the slos
 (:func:`slosh_jerk`) for every acceleration of the grid. The best pair is the one with the
 shortest route time (missions that end) or the longest distance covered in ``roam_s`` seconds
 (open-ended missions, such as cocktail), among those whose peak slosh stays below ``margin``
-times the freeboard and whose run does not fail, spill or collide.
+times the freeboard and whose run does not fail, spill or collide; among equally fast ones
+(route times come in whole ticks) the one with the lowest peak slosh.
 
 :func:`write_limits` puts the result into the mission file's text, editing only the ``accel``
 and ``jerk`` values of its ``limits:`` (inserting them, or the ``limits:`` line, if absent), so
@@ -26,31 +27,14 @@ from waiterbt.mission import Mission
 from waiterbt.motion import Limits
 from waiterbt.robot import RobotProfile, load_robot
 from waiterbt.sim.world import load_world
-from waiterbt.slosh import Glass
+from waiterbt.slosh import Glass, slosh_jerk
 
 #: simulated seconds a mission without an end (no duration or a roam) is run for when tuning
 ROAM_S = 120.0
 #: a mission that ends is given at most this many times its time at the current limits
 ROUTE_SLACK = 4.0
 
-
-def slosh_jerk(accel: float, speed: float, glass: Glass, max_jerk: float = math.inf) -> float:
-    """The slosh-tuned jerk (m/s³): its jerk phase lasts ``k`` slosh periods of ``glass``.
-
-    The phase ``tau = k * T1`` uses the smallest whole ``k >= 1`` for which the jerk stays at
-    most ``max_jerk``. When the speed change ``speed`` allows the acceleration ``accel`` to be
-    reached (``speed >= accel * tau``) the jerk is ``accel / tau``; otherwise the profile's
-    acceleration peaks below ``accel`` and the jerk is ``speed / tau²``, which makes that
-    shorter, triangular phase last ``tau`` too (MOTION.md sections 1 and 2).
-    """
-    period = glass.period_s
-    k = 1
-    while True:
-        tau = k * period
-        jerk = accel / tau if speed >= accel * tau else speed / (tau * tau)
-        if jerk <= max_jerk or k >= 1000:
-            return jerk
-        k += 1
+__all__ = ["TuneResult", "Trial", "slosh_jerk", "trial", "tune", "write_limits"]
 
 
 @dataclass(frozen=True)
@@ -180,7 +164,10 @@ def tune(
             trials.append(trial(mission, limits, glass, duration, seed, tuned))
     ok = [t for t in (start, *trials) if _acceptable(t, margin, ends)]
     if ends:
-        best = min(ok, key=lambda t: (t.time_s, -t.limits.accel), default=None)
+        # times come in whole ticks: among the fastest, the gentlest on the glass
+        fastest = min((t.time_s for t in ok), default=None)
+        tied = [t for t in ok if fastest is not None and t.time_s <= fastest + 1e-9]
+        best = min(tied, key=lambda t: t.slosh_peak_ratio, default=None)
     else:
         best = max(ok, key=lambda t: (t.pace, -t.slosh_peak_ratio), default=None)
     return TuneResult(start, best, tuple(trials), ends, margin, glass)

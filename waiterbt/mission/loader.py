@@ -19,8 +19,9 @@ from waiterbt.mission.tree import TreeParser
 from waiterbt.motion import Limits
 from waiterbt.registry import Registry, default_registry
 from waiterbt.robot import RobotProfile, load_robot
-from waiterbt.schema import Param
-from waiterbt.yamlio import MarkedMap, load_text, read_text
+from waiterbt.schema import Param, did_you_mean
+from waiterbt.slosh import Glass, slosh_jerk
+from waiterbt.yamlio import MarkedMap, load_text, marked_map, read_text
 
 _POSITIVE = {"min": 0.0, "exclusive_min": True}
 
@@ -125,7 +126,6 @@ class _Loader:
         start = Mark(self.file)
         self.marks = {k: doc.value_mark(k) for k in doc if isinstance(k, str)}
         top = self.reader.params(doc, TOP, start, "the mission", SECTIONS)
-        limits, emergency = self._limits(doc)
         seed = self.reader.params(
             doc.get("seed_profile"), SEED_PROFILE, self._mark("seed_profile"), "'seed_profile'"
         )
@@ -136,6 +136,7 @@ class _Loader:
         robot_path = self._file(doc, "robot")
         world_path = self._file(doc, "world")
         robot = self._robot(robot_path)
+        limits, emergency = self._limits(doc, robot, top)
         library = Library(self.registry, self.diags)
         library.collect(doc, self.file)
         library.check_recursion()
@@ -172,19 +173,54 @@ class _Loader:
     def _mark(self, key: str) -> Mark:
         return self.marks.get(key, Mark(self.file))
 
-    def _limits(self, doc: MarkedMap) -> tuple[Limits | None, Limits | None]:
+    def _limits(
+        self, doc: MarkedMap, robot: RobotProfile | None, top: dict | None
+    ) -> tuple[Limits | None, Limits | None]:
         raw = doc.get("limits")
         mark = self._mark("limits")
-        values = self.reader.params(raw, LIMITS, mark, "'limits'", ("emergency",))
+        slosh = self._slosh_jerk(raw, top)
+        checked = raw
+        if slosh is not None:  # checked without the jerk; resolved from the glass below
+            checked = marked_map(raw.mark, {k: v for k, v in raw.items() if k != "jerk"})
+            checked.key_marks, checked.value_marks = raw.key_marks, raw.value_marks
+        values = self.reader.params(checked, LIMITS, mark, "'limits'", ("emergency",))
         em_raw = raw.get("emergency") if isinstance(raw, dict) else None
         em_mark = raw.value_mark("emergency") if isinstance(raw, MarkedMap) else mark
         em = self.reader.params(em_raw, EMERGENCY, em_mark, "'limits.emergency'")
         self.marks["limits.speed"] = raw.value_mark("speed") if isinstance(raw, MarkedMap) else mark
         self.marks["limits.emergency"] = em_mark
-        if values is None or em is None:
+        if values is None or em is None or slosh is False:
             return None, None
+        if slosh:
+            if robot is None:
+                return None, None
+            glass = Glass.from_config(robot.glass)
+            values["jerk"] = slosh_jerk(values["accel"], values["speed"], glass)
         limits = Limits(values["speed"], values["accel"], values["jerk"])
         return limits, Limits(limits.speed, em["accel"], em["jerk"])
+
+    def _slosh_jerk(self, raw: Any, top: dict | None) -> bool | None:
+        """``limits: {jerk: slosh}``: True (resolve it), False (misused: reported), None (a
+        number, or anything the schema reports itself)."""
+        if not isinstance(raw, MarkedMap) or not isinstance(raw.get("jerk"), str):
+            return None
+        word, at = raw["jerk"], raw.value_mark("jerk")
+        if word != "slosh":
+            hint = did_you_mean(word, ("slosh",))
+            if hint is None:
+                return None  # a quantity such as "2 m/s^3", or the schema's error
+            self.diags.error(
+                at, f"'jerk' must be a number (in m/s^3) or 'slosh', not '{word}'", hint
+            )
+            return False
+        if top is not None and top["profile"] != "optimal":
+            self.diags.error(
+                at,
+                "'jerk: slosh' tunes the optimal profile's jerk phase",
+                "use profile: optimal, or give the jerk as a number",
+            )
+            return False
+        return True
 
     def _file(self, doc: MarkedMap, key: str) -> Path | None:
         value = doc.get(key)

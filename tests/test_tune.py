@@ -1,0 +1,140 @@
+"""waiterbt tune: the search, writing the limits into a mission, and ``limits: {jerk: slosh}``."""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from waiterbt.errors import InvalidFile
+from waiterbt.mission import load_mission
+from waiterbt.robot import DEFAULT
+from waiterbt.slosh import Glass, slosh_jerk
+from waiterbt.tune import trial, tune, write_limits
+
+SHORT = """\
+# a short route for the tests
+mission: short
+limits: {speed: 0.3, accel: 0.1, jerk: 0.1}  # gentle
+tree:
+  sequence:
+    - move: {by: [0.4, 0.0]}
+    - move: {by: [0.0, 0.3]}
+"""
+
+
+def write(tmp_path: Path, text: str, name: str = "short.yaml") -> Path:
+    path = tmp_path / name
+    path.write_text(text)
+    return path
+
+
+def test_search_keeps_the_slosh_under_the_margin_and_is_not_slower(tmp_path):
+    mission = load_mission(write(tmp_path, SHORT))
+    glass = Glass(radius_m=0.045)
+    result = tune(mission, glass, margin=0.3, accels=[0.1, 0.4, 1.5], jerks=[0.3, 3.0, 30.0])
+    assert result.best is not None and result.ends
+    assert result.best.time_s <= result.start.time_s
+    assert result.saved_s > 0  # the start is far from the fastest safe limits
+    again = trial(mission, result.best.limits, glass, 60.0)
+    assert again.status == "success"
+    assert again.slosh_peak_ratio < 0.3
+    assert again.time_s == result.best.time_s
+    # something on the grid broke the margin, so the margin did constrain the search
+    assert any(t.slosh_peak_ratio >= 0.3 for t in result.trials)
+
+
+def test_no_candidate_under_an_impossible_margin(tmp_path):
+    mission = load_mission(write(tmp_path, SHORT))
+    result = tune(mission, margin=1e-4, accels=[0.5], jerks=[1.0])
+    assert result.best is None
+
+
+def test_write_changes_only_the_limits_values():
+    out = write_limits(SHORT, 0.75, 2.5)
+    assert out.replace("accel: 0.75, jerk: 2.5", "accel: 0.1, jerk: 0.1") == SHORT
+
+
+def test_write_block_style_and_missing_keys():
+    text = "mission: m\nlimits:\n  speed: 0.2   # top\n  jerk: slosh\ntree:\n  wait: {}\n"
+    out = write_limits(text, 0.5, 1.25)
+    assert out == "mission: m\nlimits:\n  accel: 0.5\n  speed: 0.2   # top\n  jerk: 1.25\n" + (
+        "tree:\n  wait: {}\n"
+    )
+    flow = write_limits("mission: m\nlimits: {speed: 0.2}\ntree: x\n", 0.5, 1.0)
+    assert flow == "mission: m\nlimits: {speed: 0.2, accel: 0.5, jerk: 1}\ntree: x\n"
+    absent = write_limits("# c\nmission: m\ntree: x\n", 0.5, 1.0)
+    assert absent == "# c\nmission: m\nlimits: {accel: 0.5, jerk: 1}\ntree: x\n"
+
+
+def run_cli(*args: str) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "waiterbt", "tune", *args], capture_output=True, text=True
+    )
+
+
+def test_cli_write_produces_a_valid_file_differing_only_in_limits(tmp_path):
+    src = write(tmp_path, SHORT)
+    done = run_cli(str(src), "--write", "--margin", "0.4")
+    assert done.returncode == 0, done.stderr
+    assert "saved" in done.stdout
+    out = tmp_path / "short.tuned.yaml"
+    tuned = load_mission(out)
+    old, new = SHORT.splitlines(), out.read_text().splitlines()
+    assert len(old) == len(new)
+    assert [i for i, (a, b) in enumerate(zip(old, new)) if a != b] == [2]
+    assert new[2].startswith("limits: {speed: 0.3, accel: ") and new[2].endswith("  # gentle")
+    assert (tuned.limits.accel, tuned.limits.jerk) != (0.1, 0.1)
+    assert src.read_text() == SHORT
+
+
+def test_cli_refuses_to_overwrite(tmp_path):
+    src = write(tmp_path, SHORT)
+    existing = write(tmp_path, "keep me\n", "short.tuned.yaml")
+    done = run_cli(str(src), "--write")
+    assert done.returncode == 2
+    assert "exists" in done.stderr and "Traceback" not in done.stderr
+    assert existing.read_text() == "keep me\n"
+    done = run_cli(str(src), "--glass", "radius=big")
+    assert done.returncode == 2 and "radius" in done.stderr
+
+
+# --- limits: {jerk: slosh} ---------------------------------------------------------------------
+
+
+def test_slosh_jerk_is_one_slosh_period_of_jerk_phase():
+    glass = Glass()  # R 3.5 cm, period 0.277 s (MOTION.md)
+    assert slosh_jerk(0.5, 0.4, glass) == pytest.approx(0.5 / glass.period_s)
+    assert slosh_jerk(0.5, 0.4, glass) == pytest.approx(1.81, abs=0.01)
+    # the speed change is too small to reach the acceleration: triangular phase of one period
+    assert slosh_jerk(0.5, 0.1, glass) == pytest.approx(0.1 / glass.period_s**2)
+    # under a jerk cap: the smallest whole number of periods that keeps under it
+    assert slosh_jerk(0.5, 0.4, glass, max_jerk=1.0) == pytest.approx(0.5 / (2 * glass.period_s))
+
+
+def test_jerk_slosh_resolves_from_the_robots_glass(tmp_path):
+    path = write(tmp_path, SHORT.replace("jerk: 0.1}", "jerk: slosh}"))
+    mission = load_mission(path)
+    expected = slosh_jerk(0.1, 0.3, Glass.from_config(DEFAULT.glass))
+    assert mission.limits.jerk == pytest.approx(expected)
+    assert mission.limits.accel == 0.1
+
+
+@pytest.mark.parametrize(
+    ("text", "col", "message"),
+    [
+        (SHORT.replace("jerk: 0.1}", "jerk: slosch}"), 40, "or 'slosh'"),
+        (SHORT.replace("jerk: 0.1}", "jerk: slosh}").replace("mission: short", "mission: s\n"
+         "profile: seed"), 40, "optimal profile"),
+    ],
+)  # fmt: skip
+def test_jerk_slosh_misuse_points_at_the_value(tmp_path, text, col, message):
+    path = write(tmp_path, text)
+    with pytest.raises(InvalidFile) as err:
+        load_mission(path)
+    (diag,) = err.value.diagnostics
+    line = next(i for i, s in enumerate(text.splitlines(), 1) if s.startswith("limits:"))
+    assert (diag.mark.line, diag.mark.col) == (line, col)
+    assert message in str(diag)
