@@ -185,7 +185,8 @@ def describe(family: str, lim: Limits, glass: Glass) -> str:
     if family == "trapezoid":
         return f"v {lim.speed:.2f}, a {lim.accel:.3f}"
     if family == "seed":
-        return f"v {lim.speed:.2f}, j {lim.jerk:.3f} (a peaks at {math.sqrt(lim.speed * lim.jerk):.2f})"
+        peak = math.sqrt(lim.speed * lim.jerk)
+        return f"v {lim.speed:.2f}, j {lim.jerk:.3f} (a peaks at {peak:.2f})"
     if family == "slosh-tuned":
         j = slosh_jerk(lim.accel, lim.speed, glass)
         return f"v {lim.speed:.2f}, a {lim.accel:.3f}, j {j:.3f}"

@@ -17,7 +17,6 @@ every other line and comment is kept.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, replace
 
 import yaml

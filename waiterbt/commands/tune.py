@@ -56,7 +56,9 @@ def parse_glass(text: str) -> dict[str, float]:
         try:
             number = float(value)
         except ValueError:
-            raise UsageError(f"--glass: {key.strip()} must be a number in metres, not '{value}'")
+            raise UsageError(
+                f"--glass: {key.strip()} must be a number in metres, not '{value}'"
+            ) from None
         if not number > 0 and key.strip() != "damping":
             raise UsageError(f"--glass: {key.strip()} must be positive")
         out[_GLASS_KEYS[key.strip()]] = number
