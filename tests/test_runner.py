@@ -138,3 +138,22 @@ def test_ctrl_c_stops_the_robot_and_keeps_the_trace(tmp_path):
     assert all(len(r) == len(rows[0]) and None not in r.values() for r in rows)
     assert float(rows[-1]["cmd_vx"]) == 0.0 and float(rows[-1]["cmd_vy"]) == 0.0
     assert any("estop" not in r["event"] for r in rows)
+
+
+def test_the_summary_file_is_kept_current_during_a_run(tmp_path, monkeypatch):
+    """A run that is killed still leaves a summary of what it had done."""
+    import waiterbt.runner as runner
+
+    monkeypatch.setattr(runner, "PROGRESS_PERIOD_S", 0.0)
+    summary = tmp_path / "s.json"
+    seen: list[dict] = []
+
+    def progress(s: dict) -> None:
+        seen.append(json.loads(summary.read_text()))
+
+    mission = load_mission(MISSIONS / "cocktail.yaml")
+    Run(mission, RunOptions(duration_s=5, summary=str(summary), progress=progress)).execute()
+    assert len(seen) >= 4
+    assert all(s["status"] == "running" for s in seen)
+    assert [s["ticks"] for s in seen] == sorted(s["ticks"] for s in seen)
+    assert json.loads(summary.read_text())["status"] == "completed"

@@ -34,6 +34,8 @@ from waiterbt.trace import SummaryWriter, TraceWriter, fmt
 
 #: longest a stop at the end of a run may take before the driver is simply told zero
 STOP_TIMEOUT_S = 5.0
+#: wall seconds between rewrites of the summary file (and progress reports) during a run
+PROGRESS_PERIOD_S = 1.0
 
 
 @dataclass
@@ -102,6 +104,7 @@ class Run:
         self.jitter: list[float] = []
         self.status = "running"
         self.wall_start = time.monotonic()
+        self._last_report = self.wall_start
         self.truth = None
 
     # --- the loop ----------------------------------------------------------------------------
@@ -224,13 +227,22 @@ class Run:
             self.driver.stop()
 
     def _progress(self) -> None:
-        if self.options.progress and self.ticks % 20 == 0:
-            self.options.progress(self.summary())
+        """About once a wall second: rewrite the summary file and report progress."""
+        if self.ticks % 20:
+            return
+        now = time.monotonic()
+        if now - self._last_report < PROGRESS_PERIOD_S:
+            return
+        self._last_report = now
+        summary = self.summary()
+        self.summary_out.write(summary)
+        if self.options.progress:
+            self.options.progress(summary)
 
     def _finish(self) -> None:
         try:
             self.final_summary = self.summary()
-            self.summary_out.write(self.final_summary, force=True)
+            self.summary_out.write(self.final_summary)
         finally:
             if self.trace:
                 self.trace.close()

@@ -1,9 +1,9 @@
 """The run's records: a trace CSV row per tick and a summary JSON, both written as the run goes.
 
 The trace is flushed after every row, so a run that is killed keeps every tick up to its last.
-The summary is rewritten (atomically: a temporary file renamed over it) about once a second
-with ``"status": "running"``, and a final time when the run ends, so even a killed run leaves
-a summary of what it had done.
+The runner rewrites the summary (atomically: a temporary file renamed over it) about once a
+wall second with ``"status": "running"``, and a final time when the run ends, so even a
+killed run leaves a summary of what it had done.
 """
 
 from __future__ import annotations
@@ -12,7 +12,6 @@ import csv
 import json
 import math
 import os
-import time
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -103,20 +102,14 @@ def read_trace(path: str | Path) -> Trace:
 
 
 class SummaryWriter:
-    """Keeps ``path`` holding the latest summary, rewritten at most every ``period_s``."""
+    """Keeps ``path`` (if any) holding the latest summary; each write replaces it atomically."""
 
-    def __init__(self, path: str | Path | None, period_s: float = 1.0):
+    def __init__(self, path: str | Path | None):
         self.path = Path(path) if path else None
-        self.period_s = period_s
-        self._last = -math.inf
 
-    def write(self, summary: dict[str, Any], force: bool = False) -> None:
+    def write(self, summary: dict[str, Any]) -> None:
         if self.path is None:
             return
-        now = time.monotonic()
-        if not force and now - self._last < self.period_s:
-            return
-        self._last = now
         tmp = self.path.with_name(self.path.name + ".tmp")
         tmp.write_text(json.dumps(summary, indent=2, allow_nan=False) + "\n", encoding="utf-8")
         os.replace(tmp, self.path)
