@@ -74,7 +74,8 @@ class Run:
         )
         self.robot: RobotProfile = load_robot(options.robot or mission.robot_path)
         world_path = options.world or mission.world_path
-        self.world: World | None = load_world(world_path) if world_path else None
+        # a randomised world is sampled from the run's seed: the same seed, the same evening
+        self.world: World | None = load_world(world_path, self.seed) if world_path else None
         self.dt = 1.0 / mission.tick_hz
         self.engine = MotionEngine(
             mission.limits,

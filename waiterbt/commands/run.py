@@ -61,7 +61,8 @@ def run(args: argparse.Namespace) -> int:
         from waiterbt.sim.world import load_world
 
         world_path = args.world or mission.world_path
-        plot_trace(trace, args.plot, load_world(world_path) if world_path else None)
+        world = load_world(world_path, result.summary["seed"]) if world_path else None
+        plot_trace(trace, args.plot, world)
         if not args.quiet:
             print(f"plot: {args.plot}")
     return result.exit_code

@@ -6,20 +6,24 @@ problem is reported as ``FILE:LINE:COL: error: WHAT``. The schema is documented 
 ``docs/worlds.md``. Coordinates are metres in the world frame (x right along the room's
 width, y up along its height, origin at the room's lower-left corner); angles in degrees.
 
-Objects and guests are lists of one-key mappings ``- kind: {params}``, like mission nodes,
-so a later kind (a randomised ``crowd``, say) is one more entry in :data:`OBJECT_KINDS` or
-:data:`GUEST_KINDS`.
+Objects and guests are lists of one-key mappings ``- kind: {params}``, like mission nodes.
+
+A world may be *randomised*: ``crowd`` guests (a random number of random guests in an area) and
+tables or boxes with a ``jitter``. :meth:`World.sample` (or ``load_world(path, seed=...)``)
+draws a concrete world from a seed (:mod:`waiterbt.sim.randomise`); the simulator only ever
+sees concrete worlds.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from waiterbt.errors import Diagnostics, Mark
 from waiterbt.schema import Param, Reader, did_you_mean
+from waiterbt.sim.crowd import CROWD, CrowdSpec, parse_crowd
 from waiterbt.yamlio import MarkedList, MarkedMap, load_file
 
 Vec = tuple[float, float]
@@ -45,6 +49,8 @@ class Box:
     angle_deg: float = 0.0
     black: bool = False
     name: str = ""
+    jitter_m: float = 0.0  # randomised worlds: the centre moves up to this far per seed
+    mark: Mark = field(default=Mark("<none>"), compare=False)
 
     def corners(self) -> list[Vec]:
         c, s = math.cos(math.radians(self.angle_deg)), math.sin(math.radians(self.angle_deg))
@@ -70,6 +76,8 @@ class Table:
     radius: float
     black: bool = False
     name: str = ""
+    jitter_m: float = 0.0  # randomised worlds: the centre moves up to this far per seed
+    mark: Mark = field(default=Mark("<none>"), compare=False)
 
     def contains(self, p: Vec, margin: float = 0.0) -> bool:
         return math.dist(p, self.center) < self.radius + margin
@@ -90,7 +98,11 @@ class GuestSpec:
 
 @dataclass(frozen=True)
 class World:
-    """Everything static in a simulated world, plus the guests' specifications."""
+    """Everything static in a simulated world, plus the guests' specifications.
+
+    ``crowds`` and the objects' ``jitter_m`` describe a randomised world; :meth:`sample`
+    resolves them into a concrete one.
+    """
 
     name: str = "empty"
     source: str = "<empty>"
@@ -100,6 +112,25 @@ class World:
     start: Vec = (0.0, 0.0)
     goals: tuple[Vec, ...] = ()
     start_mark: Mark = Mark("<empty>")
+    crowds: tuple[CrowdSpec, ...] = ()
+
+    @property
+    def randomised(self) -> bool:
+        """True if :meth:`sample` would draw anything from the seed."""
+        jitter = any(getattr(o, "jitter_m", 0.0) > 0 for o in self.objects)
+        return bool(self.crowds) or jitter
+
+    def sample(self, seed: int) -> World:
+        """The concrete world of ``seed`` (this world itself if it is not randomised).
+
+        Raises :class:`~waiterbt.errors.InvalidFile` at the crowd or object when no free
+        place is found in a bounded number of attempts.
+        """
+        if not self.randomised:
+            return self
+        from waiterbt.sim.randomise import sample_world  # it builds on this module's types
+
+        return sample_world(self, seed)
 
     def walls(self) -> list[Wall]:
         """Every wall segment: the room's four sides, then the ``wall`` objects."""
@@ -128,6 +159,7 @@ EMPTY = World()
 _NAME = Param("name", "str", default="", doc="label in messages and plots")
 _BLACK = Param("black", "bool", default=False, doc="invisible to the IR sensors")
 _AT = Param("at", "vec2", "m", doc="centre [x, y]")
+_JITTER = Param("jitter", "float", "m", 0.0, "random shift of the centre per seed", min=0, max=5)
 OBJECT_KINDS: dict[str, list[Param]] = {
     "wall": [Param("from", "vec2", "m"), Param("to", "vec2", "m"), _BLACK, _NAME],
     "box": [
@@ -136,8 +168,15 @@ OBJECT_KINDS: dict[str, list[Param]] = {
         Param("angle", "float", "deg", 0.0, "rotation, counter-clockwise"),
         _BLACK,
         _NAME,
+        _JITTER,
     ],
-    "table": [_AT, Param("radius", "float", "m", min=0.0, exclusive_min=True), _BLACK, _NAME],
+    "table": [
+        _AT,
+        Param("radius", "float", "m", min=0.0, exclusive_min=True),
+        _BLACK,
+        _NAME,
+        _JITTER,
+    ],
 }
 _G_RADIUS = Param("radius", "float", "m", 0.25, "body radius", min=0.05, max=1.0)
 _G_SPEED = Param("speed", "float", "m/s", 0.6, "walking speed", min=0.0, max=2.0)
@@ -169,16 +208,22 @@ _ROOM = [
 ]
 _ROBOT = [Param("start", "vec2", "m", doc="start position [x, y] of the robot's centre")]
 _POINT = Param("point", "vec2", "m")
+#: crowd parameters that take one value or a range [low, high]; the default is the range
+_GUEST_ENTRIES = {**GUEST_KINDS, "crowd": CROWD}  # for hints; crowds are read by parse_crowd
 
 
-def load_world(path: str | Path) -> World:
-    """Load and check a world file; raise :class:`~waiterbt.errors.InvalidFile` on problems."""
+def load_world(path: str | Path, seed: int | None = None) -> World:
+    """Load and check a world file; raise :class:`~waiterbt.errors.InvalidFile` on problems.
+
+    With a ``seed``, a randomised world is sampled into the concrete world of that seed
+    (:meth:`World.sample`); without one, it comes back with its ranges unresolved.
+    """
     doc = load_file(path)
     diags = Diagnostics()
     world = parse_world(doc, str(path), diags)
     diags.raise_if_errors()
     assert world is not None
-    return world
+    return world if seed is None else world.sample(seed)
 
 
 def parse_world(doc: Any, name: str, diags: Diagnostics) -> World | None:
@@ -198,7 +243,13 @@ def parse_world(doc: Any, name: str, diags: Diagnostics) -> World | None:
     else:
         robot = reader.params(doc["robot"], _ROBOT, doc.value_mark("robot"), "'robot'")
     objects = [_item(reader, raw, m, OBJECT_KINDS, "object") for raw, m in _items(doc, "objects")]
-    guests = [_item(reader, raw, m, GUEST_KINDS, "guest") for raw, m in _items(doc, "guests")]
+    guests, crowds = [], []
+    for raw, m in _items(doc, "guests"):
+        if isinstance(raw, MarkedMap) and list(raw) == ["crowd"]:
+            mark = raw.value_mark("crowd")
+            crowds.append(parse_crowd(reader, raw["crowd"], mark, room, GUEST_KINDS))
+        else:
+            guests.append(_item(reader, raw, m, _GUEST_ENTRIES, "guest"))
     goals = _points(reader, doc.get("goals"), doc.value_mark("goals"), "'goals'", 0)
     built_guests = [_guest(reader, *g) for g in guests if g is not None]
     if reader.problems or robot is None or goals is None:
@@ -207,11 +258,12 @@ def parse_world(doc: Any, name: str, diags: Diagnostics) -> World | None:
         name=top["world"] or Path(name).stem,
         source=name,
         room=room,
-        objects=tuple(_object(kind, v) for kind, v, _ in objects),
+        objects=tuple(_object(kind, v, raw) for kind, v, raw in objects),
         guests=tuple(built_guests),
         start=robot["start"],
         goals=tuple(goals),
         start_mark=doc["robot"].value_mark("start"),
+        crowds=tuple(crowds),
     )
     _check_places(reader, world, [g[2] for g in guests], doc.get("goals"))
     return None if reader.problems else world
@@ -258,12 +310,13 @@ def _points(reader: Reader, raw: Any, mark: Mark, what: str, least: int) -> list
     return None if None in out else out
 
 
-def _object(kind: str, v: dict[str, Any]) -> Wall | Box | Table:
+def _object(kind: str, v: dict[str, Any], raw: MarkedMap) -> Wall | Box | Table:
     if kind == "wall":
         return Wall(v["from"], v["to"], v["black"], v["name"])
+    mark = raw.value_mark("jitter") if "jitter" in raw else raw.mark
     if kind == "box":
-        return Box(v["at"], v["size"], v["angle"], v["black"], v["name"])
-    return Table(v["at"], v["radius"], v["black"], v["name"])
+        return Box(v["at"], v["size"], v["angle"], v["black"], v["name"], v["jitter"], mark)
+    return Table(v["at"], v["radius"], v["black"], v["name"], v["jitter"], mark)
 
 
 def _guest(reader: Reader, kind: str, v: dict[str, Any], raw: MarkedMap) -> GuestSpec | None:

@@ -1,0 +1,210 @@
+"""Draw the concrete world of a seed from a randomised one: every seed a different evening.
+
+:func:`sample_world` first shifts every table and box that has a ``jitter`` (uniformly in a
+disc of that radius), then places each ``crowd``'s guests one by one (uniformly in the
+crowd's area). A candidate place is rejected, and drawn again, when it overlaps the room's
+walls, the furniture or a guest already placed, or comes too close to the robot's start;
+after :data:`ATTEMPTS` rejections in a row the world is refused with an
+:class:`~waiterbt.errors.InvalidFile` at the crowd or the object. Rules:
+
+- a jittered table or box stays inside the room, overlaps no wall, other object, fixed
+  guest or goal, and keeps the robot's start at least ``min(its clearance before, 0.5 m)``
+  clear;
+- a crowd guest's disc, grown by the crowd's ``gap``, stays inside the room and off walls,
+  objects and every guest placed before it, and its rim keeps ``keep_clear`` from the start;
+  a walker's further waypoints only need to be free of walls and objects.
+
+The draws come from their own stream, ``SeedSequence(seed, spawn_key=(WORLD_STREAM,))``,
+apart from the simulator's streams of the same seed: the same file and seed give the same
+world, bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import replace
+
+import numpy as np
+
+from waiterbt.errors import Diagnostic, InvalidFile
+from waiterbt.sim.crowd import CrowdSpec
+from waiterbt.sim.world import Box, GuestSpec, Table, Vec, Wall, World
+
+#: rejected draws in a row before a place is declared impossible
+ATTEMPTS = 200
+#: keeps the world's draws apart from the simulator's SeedSequence(seed).spawn(4) streams
+WORLD_STREAM = 0x776F726C64
+#: a jittered object keeps the start this clear (or as clear as it was, if that is less)
+START_CLEAR_M = 0.5
+
+Solid = Box | Table
+
+
+def sample_world(world: World, seed: int) -> World:
+    """The concrete world of ``seed``: objects jittered, crowds resolved into guests."""
+    rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(WORLD_STREAM,)))
+    furnished = replace(world, objects=_jitter(world, rng, seed), crowds=())
+    guests = list(world.guests)
+    for crowd in world.crowds:
+        guests += _people(furnished, crowd, guests, rng, seed)
+    return replace(furnished, guests=tuple(guests))
+
+
+# --- furniture --------------------------------------------------------------------------------
+def _jitter(world: World, rng: np.random.Generator, seed: int) -> tuple[Wall | Solid, ...]:
+    placed = list(world.objects)
+    for i, obj in enumerate(world.objects):
+        if not isinstance(obj, (Box, Table)) or obj.jitter_m <= 0:
+            continue
+        others = placed[:i] + placed[i + 1 :]
+        need = min(clearance(obj, world.start), START_CLEAR_M)
+        for _ in range(ATTEMPTS):
+            r, a = obj.jitter_m * math.sqrt(rng.random()), rng.uniform(0.0, 2 * math.pi)
+            x, y = obj.center[0] + r * math.cos(a), obj.center[1] + r * math.sin(a)
+            moved = replace(obj, center=(x, y), jitter_m=0.0)
+            if _furniture_fits(world, moved, others, need):
+                placed[i] = moved
+                break
+        else:
+            what = f"'{obj.name}'" if obj.name else f"at ({obj.center[0]:g}, {obj.center[1]:g})"
+            message = (
+                f"seed {seed}: found no place for {type(obj).__name__.lower()} {what} within"
+                f" its jitter of {obj.jitter_m:g} m in {ATTEMPTS} draws"
+            )
+            hint = "lower the jitter or give it more room"
+            raise InvalidFile([Diagnostic(obj.mark, message, hint=hint)])
+    return tuple(placed)
+
+
+def _furniture_fits(world: World, obj: Solid, others: list, start_clear_m: float) -> bool:
+    if not all(world.inside_room(p) for p in _outline(obj)):
+        return False
+    if clearance(obj, world.start) < start_clear_m:
+        return False
+    if any(clearance(obj, g.start) < g.radius for g in world.guests):
+        return False
+    if any(clearance(obj, goal) <= 0 for goal in world.goals):
+        return False
+    walls = [w for w in others if isinstance(w, Wall)]
+    if any(_touches_segment(obj, w.a, w.b) for w in walls):
+        return False
+    return not any(overlap(obj, o) for o in others if isinstance(o, (Box, Table)))
+
+
+def clearance(obj: Solid, p: Vec) -> float:
+    """Distance in metres from ``p`` to ``obj``'s outline (negative inside)."""
+    if isinstance(obj, Table):
+        return math.dist(p, obj.center) - obj.radius
+    c, s = math.cos(math.radians(obj.angle_deg)), math.sin(math.radians(obj.angle_deg))
+    dx, dy = p[0] - obj.center[0], p[1] - obj.center[1]
+    lx = abs(c * dx + s * dy) - obj.size[0] / 2
+    ly = abs(-s * dx + c * dy) - obj.size[1] / 2
+    if lx < 0 and ly < 0:
+        return max(lx, ly)
+    return math.hypot(max(lx, 0.0), max(ly, 0.0))
+
+
+def overlap(a: Solid, b: Solid) -> bool:
+    """True if two tables or boxes share any area."""
+    if isinstance(a, Table) and isinstance(b, Table):
+        return math.dist(a.center, b.center) < a.radius + b.radius
+    if isinstance(a, Table):
+        return clearance(b, a.center) < a.radius
+    if isinstance(b, Table):
+        return clearance(a, b.center) < b.radius
+    return _polygons_overlap(a.corners(), b.corners())
+
+
+def _touches_segment(obj: Solid, a: Vec, b: Vec) -> bool:
+    if isinstance(obj, Table):
+        return _segment_distance(obj.center, a, b) < obj.radius
+    return _polygons_overlap(obj.corners(), [a, b])
+
+
+def _polygons_overlap(p: list[Vec], q: list[Vec]) -> bool:
+    """Separating-axis test for two convex polygons (a segment counts as one)."""
+    for poly in (p, q):
+        for i in range(len(poly)):
+            (x0, y0), (x1, y1) = poly[i], poly[(i + 1) % len(poly)]
+            nx, ny = y0 - y1, x1 - x0
+            pa = [nx * x + ny * y for x, y in p]
+            qa = [nx * x + ny * y for x, y in q]
+            if max(pa) <= min(qa) or max(qa) <= min(pa):
+                return False
+    return True
+
+
+def _outline(obj: Solid) -> list[Vec]:
+    if isinstance(obj, Box):
+        return obj.corners()
+    (x, y), r = obj.center, obj.radius
+    return [(x - r, y), (x + r, y), (x, y - r), (x, y + r)]
+
+
+def _segment_distance(p: Vec, a: Vec, b: Vec) -> float:
+    ex, ey = b[0] - a[0], b[1] - a[1]
+    length2 = ex * ex + ey * ey
+    s = 0.0 if length2 == 0 else ((p[0] - a[0]) * ex + (p[1] - a[1]) * ey) / length2
+    s = min(1.0, max(0.0, s))
+    return math.hypot(p[0] - a[0] - s * ex, p[1] - a[1] - s * ey)
+
+
+# --- guests -----------------------------------------------------------------------------------
+def _people(
+    world: World, crowd: CrowdSpec, others: list[GuestSpec], rng: np.random.Generator, seed: int
+) -> list[GuestSpec]:
+    count = int(rng.integers(crowd.count[0], crowd.count[1] + 1))
+    kinds = [k for k, _ in crowd.kinds]
+    weights = np.array([w for _, w in crowd.kinds], dtype=float)
+    weights /= weights.sum()
+    out: list[GuestSpec] = []
+    for k in range(count):
+        kind = kinds[int(rng.choice(len(kinds), p=weights))]
+        radius = float(rng.uniform(*crowd.radius))
+        start = _free_place(world, crowd, radius, others + out, rng, first=True)
+        if start is None:
+            message = (
+                f"seed {seed}: placed {k} of the crowd's {count} guests, then found no free"
+                f" place in {ATTEMPTS} draws"
+            )
+            hint = "lower 'count', 'radius' or 'gap', or widen 'area'"
+            raise InvalidFile([Diagnostic(crowd.mark, message, hint=hint)])
+        name = f"{crowd.name or 'crowd'} {k + 1}"
+        speed = 0.0 if kind == "stand" else float(rng.uniform(*crowd.speed))
+        if kind == "waypoints":
+            n = int(rng.integers(crowd.points[0], crowd.points[1] + 1))
+            path = [start]
+            while len(path) < n:
+                point = _free_place(world, crowd, radius, [], rng, first=False)
+                path.append(point if point is not None else start)
+            out.append(GuestSpec(kind, start, radius, speed, 0.0, tuple(path), name))
+        else:
+            pause = float(rng.uniform(*crowd.pause_s)) if kind == "wander" else 0.0
+            out.append(GuestSpec(kind, start, radius, speed, pause, (), name))
+    return out
+
+
+def _free_place(
+    world: World,
+    crowd: CrowdSpec,
+    radius: float,
+    guests: list[GuestSpec],
+    rng: np.random.Generator,
+    first: bool,
+) -> Vec | None:
+    """A uniform place in the crowd's area where a guest of ``radius`` fits, or None."""
+    (x0, y0), (x1, y1) = crowd.area or ((0.0, 0.0), world.room)
+    body = radius + crowd.gap_m
+    walls = world.walls()
+    for _ in range(ATTEMPTS):
+        p = (float(rng.uniform(x0, x1)), float(rng.uniform(y0, y1)))
+        if not world.inside_room(p, body) or world.solid_at(p, body) is not None:
+            continue
+        if any(_segment_distance(p, w.a, w.b) < body for w in walls):
+            continue
+        if first and math.dist(p, world.start) < radius + crowd.keep_clear_m:
+            continue
+        if any(math.dist(p, g.start) < body + g.radius for g in guests):
+            continue
+        return p
+    return None
