@@ -1,15 +1,163 @@
-"""waiterbt sweep (not available yet: issue 8)."""
+"""Run a mission in the simulator over many seeds (and worlds) in parallel, and gate on safety.
+
+Every (seed, world) pair is one run, done exactly as ``waiterbt run MISSION --seed S
+[--world W] [--duration D]`` would do it; a randomised world is a different evening per seed.
+Runs go to one worker process per core (``--workers``) or to a Dask cluster
+(``--scheduler tcp://HOST:PORT``, needs the 'cluster' extra). Each finished run is one row of
+``--out`` (CSV); ``--summary`` gets the aggregates as JSON.
+
+Exit codes: 0 no run collided or spilled, 1 at least one did (each is listed with the command
+that replays it), 2 a bad mission/world/robot file or option (checked before any run starts),
+130 interrupted by Ctrl-C (the finished rows are kept).
+"""
 
 from __future__ import annotations
 
 import argparse
-
-from waiterbt.errors import UsageError
+import json
+import sys
+import time
+from pathlib import Path
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
-    parser.add_argument("args", nargs="*", help=argparse.SUPPRESS)
+    parser.add_argument("mission", metavar="MISSION.yaml", help="the mission file")
+    parser.add_argument(
+        "--seeds", required=True, metavar="N|A..B", help="seeds 0..N-1, or A..B inclusive"
+    )
+    parser.add_argument(
+        "--world",
+        action="extend",
+        nargs="+",
+        default=[],
+        metavar="FILE",
+        help="world file(s); every seed runs in each (default: the mission's world)",
+    )
+    parser.add_argument("--duration", type=float, metavar="S", help="stop each run after S s")
+    parser.add_argument(
+        "--workers", type=int, metavar="K", help="local worker processes (default: one per core)"
+    )
+    parser.add_argument(
+        "--scheduler", metavar="ADDRESS", help="run on a Dask cluster, e.g. tcp://host:8786"
+    )
+    parser.add_argument("--out", metavar="FILE.csv", help="one CSV row per run, as runs finish")
+    parser.add_argument("--summary", metavar="FILE.json", help="write the aggregates as JSON")
+    parser.add_argument("--quiet", action="store_true", help="no progress, no report")
 
 
 def run(args: argparse.Namespace) -> int:
-    raise UsageError("'waiterbt sweep' is not implemented yet (issue 8)")
+    from waiterbt.errors import UsageError
+    from waiterbt.sweep import parse_seeds, plan_sweep, run_sweep
+
+    if args.workers is not None and args.workers < 1:
+        raise UsageError("--workers must be at least 1")
+    plan = plan_sweep(args.mission, parse_seeds(args.seeds), args.world, args.duration)
+    progress = None if args.quiet else _Progress()
+    result = run_sweep(plan, args.workers, args.scheduler, args.out, progress)
+    if progress is not None:
+        progress.done()
+    summary = result.summary()
+    if args.summary:
+        Path(args.summary).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.summary).write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
+    if not args.quiet:
+        print(report(summary))
+    for record in result.incidents:
+        s = record.summary
+        what = f"{s['collisions']} collision{'s' if s['collisions'] != 1 else ''}"
+        if s["spilled"]:
+            what = "spilled" if not s["collisions"] else what + ", spilled"
+        print(f"incident: seed {record.seed}: {what}; replay: {result.replay(record)}")
+    if result.interrupted:
+        where = f"results in {args.out}" if args.out else "no --out file"
+        planned = len(plan.jobs)
+        print(
+            f"waiterbt sweep: interrupted after {len(result.records)} of {planned} runs; {where}",
+            file=sys.stderr,
+        )
+    return result.exit_code
+
+
+def report(s: dict) -> str:
+    """A few lines for a person; the JSON summary has everything."""
+
+    def share(key: str) -> str:
+        v = s[key]
+        lo, hi = v["ci95"]
+        rate = 100 * (v["rate"] or 0.0)
+        ci = f"95 % Wilson {100 * lo:.1f}-{100 * hi:.1f} %"
+        return f"{v['count']} of {s['runs']} = {rate:.1f} % ({ci})"
+
+    def rate(key: str) -> str:
+        v = s[key]
+        if v["value"] is None:
+            return "-"
+        lo, hi = v["ci95"]
+        return f"{v['value']:.1f} (95 % bootstrap {_num(lo, 1)}-{_num(hi, 1)})"
+
+    worlds = ", ".join(w or "the mission's" for w in s["worlds"])
+    seeds = s["seeds"]
+    duration = f"{s['duration_s']:g} s" if s["duration_s"] else "the mission's duration"
+    lines = [
+        f"{s['mission']}: {s['runs']} of {s['planned']} runs (seeds {seeds[0]}..{seeds[-1]},"
+        f" world {worlds}, {duration}) in {s['wall_time_s']:.1f} s wall,"
+        f" {s['runs_per_minute']:.1f} runs/min on {s['workers']}",
+    ]
+    if s["runs"]:
+        d, slosh = s["distance_m"], s["slosh_peak_ratio"]
+        lines += [
+            f"  runs with a collision  {share('collided_runs')}, {s['collisions_total']} in all",
+            f"  runs with a spill      {share('spilled_runs')}",
+            f"  e-stops per hour       {rate('estops_per_hour')}",
+            f"  docks per hour         {rate('docks_per_hour')}",
+            f"  distance per run       {d['mean']:.2f} m (95 % bootstrap"
+            f" {_num(d['ci95'][0])}-{_num(d['ci95'][1])}), {d['total']:.0f} m in all",
+        ]
+        if slosh["max"] is not None:
+            lines.append(
+                f"  slosh peak             max {100 * slosh['max']:.0f} % of freeboard,"
+                f" 95th percentile {100 * slosh['p95']:.0f} %"
+            )
+        statuses = ", ".join(f"{k} {n}" for k, n in s["status"].items())
+        lines.append(f"  run status             {statuses}")
+    return "\n".join(lines)
+
+
+def _num(value: float | None, digits: int = 2) -> str:
+    return "-" if value is None else f"{value:.{digits}f}"
+
+
+class _Progress:
+    """Runs done and the time left, on stderr: one rewritten line on a terminal, else a line
+    every 10 s."""
+
+    def __init__(self) -> None:
+        self.tty = sys.stderr.isatty()
+        self.last = time.monotonic()
+        self.shown = False
+
+    def __call__(self, done: int, planned: int, incidents: int, elapsed_s: float) -> None:
+        now = time.monotonic()
+        if done < planned and now - self.last < (0.5 if self.tty else 10.0):
+            return
+        self.last = now
+        eta = elapsed_s / done * (planned - done)
+        text = (
+            f"sweep: {done}/{planned} runs, {incidents} with incidents,"
+            f" {60 * done / max(elapsed_s, 1e-9):.1f} runs/min, ETA {_clock(eta)}"
+        )
+        if self.tty:
+            print("\r\033[K" + text, end="", file=sys.stderr, flush=True)
+            self.shown = True
+        else:
+            print(text, file=sys.stderr, flush=True)
+
+    def done(self) -> None:
+        if self.shown:
+            print("\r\033[K", end="", file=sys.stderr, flush=True)
+
+
+def _clock(seconds: float) -> str:
+    m, s = divmod(round(seconds), 60)
+    h, m = divmod(m, 60)
+    return f"{h}h{m:02d}m{s:02d}s" if h else f"{m}m{s:02d}s"

@@ -1,0 +1,108 @@
+"""Safety figures of many runs: rates with Wilson intervals, means with bootstrap intervals.
+
+:func:`aggregate` turns a list of run summaries (SPEC section 5) into the figures
+``waiterbt sweep`` reports. Intervals are 95 %:
+
+- a share of runs (runs that collided, spilled, either) -- the Wilson score interval, which
+  stays inside [0, 1] and is honest at 0 of n;
+- a mean over runs (distance per run) or a pooled rate (e-stops and docks per hour of
+  simulated time: the total count over the total hours) -- the percentile bootstrap over
+  runs, :data:`BOOTSTRAP_RESAMPLES` resamples from a fixed generator, so the same runs always
+  give the same interval.
+"""
+
+from __future__ import annotations
+
+import math
+from collections import Counter
+from typing import Any
+
+import numpy as np
+
+#: the standard normal quantile of 97.5 %: two-sided 95 % intervals
+Z95 = 1.959963984540054
+BOOTSTRAP_RESAMPLES = 4000
+BOOTSTRAP_SEED = 0
+INTERVALS = (
+    "95 %: Wilson score interval for shares of runs; percentile bootstrap over runs "
+    f"({BOOTSTRAP_RESAMPLES} resamples, generator seed {BOOTSTRAP_SEED}) for means and "
+    "per-hour rates"
+)
+
+
+def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
+    """The Wilson score interval of a proportion ``k`` of ``n``."""
+    if n == 0:
+        return (0.0, 1.0)
+    p = k / n
+    denom = 1 + z * z / n
+    centre = (p + z * z / (2 * n)) / denom
+    half = z / denom * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n))
+    return (max(0.0, centre - half), min(1.0, centre + half))
+
+
+def bootstrap_ratio(num: np.ndarray, den: np.ndarray) -> tuple[float, float]:
+    """95 % percentile bootstrap interval of ``sum(num) / sum(den)``, resampling runs.
+
+    With ``den`` all ones this is the interval of the mean of ``num``.
+    """
+    n = len(num)
+    if n == 0:
+        return (math.nan, math.nan)
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
+    idx = rng.integers(0, n, size=(BOOTSTRAP_RESAMPLES, n))
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratios = num[idx].sum(axis=1) / den[idx].sum(axis=1)
+    lo, hi = np.nanpercentile(ratios, [2.5, 97.5])
+    return (float(lo), float(hi))
+
+
+def aggregate(summaries: list[dict[str, Any]]) -> dict[str, Any]:
+    """The sweep's figures from the runs' summaries (any order)."""
+    n = len(summaries)
+    collided = [s for s in summaries if s["collisions"] > 0]
+    spilled = [s for s in summaries if s["spilled"]]
+    either = [s for s in summaries if s["collisions"] > 0 or s["spilled"]]
+    hours = np.array([s["sim_time_s"] / 3600.0 for s in summaries], dtype=float)
+    ones = np.ones(n)
+    out: dict[str, Any] = {
+        "runs": n,
+        "status": dict(sorted(Counter(s["status"] for s in summaries).items())),
+        "sim_time_h": _r(hours.sum()),
+        "collided_runs": _share(len(collided), n),
+        "spilled_runs": _share(len(spilled), n),
+        "incident_runs": _share(len(either), n),
+        "collisions_total": sum(s["collisions"] for s in summaries),
+    }
+    for key, field in (("estops_per_hour", "estops"), ("docks_per_hour", "docks")):
+        counts = np.array([s[field] for s in summaries], dtype=float)
+        value = counts.sum() / hours.sum() if n and hours.sum() > 0 else math.nan
+        out[key] = {"value": _r(value), "ci95": _pair(bootstrap_ratio(counts, hours))}
+    distance = np.array([s["distance_m"] or 0.0 for s in summaries], dtype=float)
+    out["distance_m"] = {
+        "mean": _r(distance.mean()) if n else None,
+        "ci95": _pair(bootstrap_ratio(distance, ones)),
+        "total": _r(distance.sum()),
+    }
+    slosh = np.array(
+        [s["slosh_peak_ratio"] for s in summaries if s.get("slosh_peak_ratio") is not None]
+    )
+    out["slosh_peak_ratio"] = {
+        "max": _r(slosh.max()) if len(slosh) else None,
+        "p95": _r(np.percentile(slosh, 95)) if len(slosh) else None,
+    }
+    out["intervals"] = INTERVALS
+    return out
+
+
+def _share(k: int, n: int) -> dict[str, Any]:
+    return {"count": k, "rate": _r(k / n) if n else None, "ci95": _pair(wilson(k, n))}
+
+
+def _pair(pair: tuple[float, float]) -> list[float | None]:
+    return [_r(pair[0]), _r(pair[1])]
+
+
+def _r(value: float) -> float | None:
+    value = float(value)
+    return None if math.isnan(value) or math.isinf(value) else round(value, 6)
