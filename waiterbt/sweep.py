@@ -278,8 +278,9 @@ class _DaskPool:
 
         self.futures = self.client.map(run_job, jobs, pure=False)
         by_key = {f.key: job for f, job in zip(self.futures, jobs)}
-        for future in dask_completed(self.futures):
-            yield by_key[future.key], future.result()
+        with self.client.as_current():  # as_completed looks the client up
+            for future in dask_completed(self.futures):
+                yield by_key[future.key], future.result()
 
     def close(self) -> None:
         if self.futures:

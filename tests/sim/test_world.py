@@ -26,6 +26,14 @@ BAD = {
     "zero_size_box": (4, 33, "'size'[1] must be > 0 m"),
     "speed_not_a_number": (4, 33, "'speed' must be a number (in m/s), not the text 'fast'"),
     "yaml_syntax": (2, 6, "YAML syntax error"),
+    # randomised worlds: crowds and jitter
+    "crowd_area_outside": (4, 29, "'area' reaches outside the room (0..6, 0..5)"),
+    "crowd_missing_count": (4, 12, "missing parameter 'count' for guest 'crowd'"),
+    "crowd_misspelt_key": (4, 23, "unknown parameter 'raduis' for guest 'crowd'; did you mean"),
+    "crowd_reversed_range": (4, 30, "'speed' range [0.9, 0.3] must be [low, high]"),
+    "crowd_speed_unit": (4, 36, "'speed'[1] is time (s) but must be speed (m/s)"),
+    "crowd_unknown_kind": (6, 27, "unknown parameter 'wandr' for 'kinds'; did you mean 'wander'?"),
+    "jitter_negative": (4, 46, "'jitter' must be >= 0 m, got -0.1 m"),
 }
 
 

@@ -1,0 +1,194 @@
+import csv
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import pytest
+
+from waiterbt.errors import InvalidFile, UsageError
+from waiterbt.mission import load_mission
+from waiterbt.runner import RunOptions, run_mission
+from waiterbt.sweep import CSV_FIELDS, RunJob, parse_seeds, plan_sweep, run_job, run_sweep
+
+ROOT = Path(__file__).parent.parent
+COCKTAIL = ROOT / "missions" / "cocktail.yaml"
+RANDOM = ROOT / "missions" / "worlds" / "ballroom_random.yaml"
+UNSAFE = ROOT / "tests" / "sweep" / "unsafe.yaml"
+DURATION_S = 30.0
+SEEDS = list(range(20))
+#: every summary field is compared except the wall-clock time, which naturally differs
+NOT_COMPARED = {"wall_time_s"}
+
+
+def _env():
+    return {**os.environ, "PYTHONPATH": str(ROOT)}
+
+
+def _cli(*args, **kw):
+    cmd = [sys.executable, "-m", "waiterbt", *map(str, args)]
+    return subprocess.run(cmd, capture_output=True, text=True, env=_env(), cwd=ROOT, **kw)
+
+
+def _comparable(summary):
+    return {k: v for k, v in summary.items() if k not in NOT_COMPARED}
+
+
+@pytest.fixture(scope="module")
+def one_by_one():
+    """The 20 runs done one by one, as `waiterbt run --seed S --world W --duration D` does."""
+    mission = load_mission(COCKTAIL)
+    out = {}
+    for seed in SEEDS:
+        options = RunOptions(seed=seed, duration_s=DURATION_S, world=str(RANDOM))
+        out[seed] = _comparable(run_mission(mission, options).summary)
+    return out
+
+
+@pytest.fixture(scope="module")
+def plan():
+    return plan_sweep(str(COCKTAIL), SEEDS, [str(RANDOM)], DURATION_S)
+
+
+def test_local_sweep_gives_exactly_the_one_by_one_summaries(plan, one_by_one, tmp_path):
+    out = tmp_path / "results.csv"
+    result = run_sweep(plan, workers=2, out=str(out))
+    assert not result.interrupted
+    assert result.where == "2 local workers"
+    got = {r.seed: _comparable(r.summary) for r in result.records}
+    assert got == one_by_one
+    assert len({json.dumps(s, sort_keys=True) for s in got.values()}) == len(SEEDS)
+    rows = list(csv.DictReader(out.open()))
+    assert [tuple(rows[0])] == [CSV_FIELDS]
+    assert sorted(int(r["seed"]) for r in rows) == SEEDS
+    for row in rows:
+        s = one_by_one[int(row["seed"])]
+        assert row["world"] == str(RANDOM)
+        assert int(row["collisions"]) == s["collisions"]
+        assert float(row["distance_m"]) == s["distance_m"]
+        assert [float(row["true_x"]), float(row["true_y"])] == s["true_final_pose"]
+
+
+def test_dask_cluster_sweep_gives_the_same_results(plan, one_by_one):
+    distributed = pytest.importorskip("dask.distributed")
+    cluster = distributed.LocalCluster(
+        n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None
+    )
+    try:
+        result = run_sweep(plan, scheduler=cluster.scheduler_address)
+    finally:
+        cluster.close()
+    assert result.where == cluster.scheduler_address
+    assert {r.seed: _comparable(r.summary) for r in result.records} == one_by_one
+
+
+def test_an_unsafe_mission_fails_the_gate_and_names_seeds_that_replay(tmp_path):
+    out = tmp_path / "unsafe.csv"
+    proc = _cli("sweep", UNSAFE, "--seeds", "20", "--workers", "2", "--out", out, "--quiet")
+    assert proc.returncode == 1, proc.stderr
+    rows = {int(r["seed"]): r for r in csv.DictReader(out.open())}
+    bad = {s for s, r in rows.items() if int(r["collisions"]) > 0 or r["spilled"] == "true"}
+    assert 0 < len(bad) < len(rows)  # some evenings go wrong, not all
+    named = {int(line.split()[2].rstrip(":")) for line in proc.stdout.splitlines()}
+    assert named == bad
+    collided = min(s for s, r in rows.items() if int(r["collisions"]) > 0)
+    line = next(x for x in proc.stdout.splitlines() if x.startswith(f"incident: seed {collided}:"))
+    assert line.endswith(f"replay: waiterbt run {UNSAFE} --seed {collided}")
+    summary = tmp_path / "replay.json"
+    replay = _cli("run", UNSAFE, "--seed", collided, "--summary", summary, "--quiet")
+    assert replay.returncode == 0, replay.stderr
+    replayed = json.loads(summary.read_text())
+    assert replayed["collisions"] > 0
+    assert replayed["collisions"] == int(rows[collided]["collisions"])
+
+
+def test_a_sweep_stopped_part_way_keeps_the_finished_rows(plan, one_by_one, tmp_path):
+    out = tmp_path / "part.csv"
+    finished = []
+
+    def stop(record):
+        finished.append(record.seed)
+        return len(finished) == 5
+
+    result = run_sweep(plan, workers=2, out=str(out), stop=stop)
+    assert result.interrupted and result.exit_code == 130
+    rows = list(csv.DictReader(out.open()))
+    assert [int(r["seed"]) for r in rows] == finished == [r.seed for r in result.records]
+    for record in result.records:
+        assert _comparable(record.summary) == one_by_one[record.seed]
+    summary = result.summary()
+    assert (summary["planned"], summary["runs"], summary["interrupted"]) == (20, 5, True)
+
+
+def test_ctrl_c_leaves_a_valid_csv_and_says_how_far_it_got(tmp_path):
+    out = tmp_path / "results.csv"
+    cmd = [sys.executable, "-m", "waiterbt", "sweep", str(COCKTAIL), "--seeds", "300"]
+    cmd += ["--duration", "30", "--world", str(RANDOM), "--workers", "1", "--out", str(out)]
+    proc = subprocess.Popen(
+        cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=_env(), cwd=ROOT
+    )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and (
+        not out.exists() or len(out.read_text().splitlines()) < 4
+    ):
+        time.sleep(0.1)
+    proc.send_signal(signal.SIGINT)
+    stdout, stderr = proc.communicate(timeout=60)
+    assert proc.returncode == 130, stderr
+    rows = list(csv.DictReader(out.open()))
+    assert 3 <= len(rows) < 300
+    assert f"interrupted after {len(rows)} of 300 runs; results in {out}" in stderr
+    assert all(r["status"] == "completed" and float(r["sim_time_s"]) >= 30 for r in rows)
+    assert f"{len(rows)} of 300 runs" in stdout
+
+
+def test_bad_usage_and_bad_files_exit_2_before_any_run(tmp_path):
+    out = tmp_path / "never.csv"
+    proc = _cli("sweep", COCKTAIL, "--seeds", "ten", "--out", out)
+    assert proc.returncode == 2
+    assert "--seeds must be N or A..B" in proc.stderr
+    bad = ROOT / "tests" / "sim" / "bad_worlds" / "crowd_reversed_range.yaml"
+    proc = _cli("sweep", COCKTAIL, "--seeds", "3", "--world", bad, "--out", out)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith(f"{bad}:4:30: error: 'speed' range")
+    crowded = ROOT / "tests" / "sim" / "random_worlds" / "too_crowded.yaml"
+    proc = _cli("sweep", COCKTAIL, "--seeds", "3", "--world", crowded, "--out", out)
+    assert proc.returncode == 2
+    assert proc.stderr.startswith(f"{crowded}:5:12: error: seed 0: placed")
+    assert not out.exists()
+    assert "Traceback" not in proc.stderr
+
+
+def test_every_seed_of_a_randomised_world_is_checked_before_the_sweep():
+    crowded = ROOT / "tests" / "sim" / "random_worlds" / "too_crowded.yaml"
+    with pytest.raises(InvalidFile):
+        plan_sweep(str(COCKTAIL), [0], [str(crowded)])
+
+
+@pytest.mark.parametrize(("text", "seeds"), [("3", [0, 1, 2]), ("5..7", [5, 6, 7]), ("4..4", [4])])
+def test_seed_ranges(text, seeds):
+    assert parse_seeds(text) == seeds
+
+
+@pytest.mark.parametrize("text", ["0", "-3", "7..5", "a..b", "1..", ""])
+def test_bad_seed_ranges(text):
+    with pytest.raises(UsageError):
+        parse_seeds(text)
+
+
+def test_a_worker_refuses_files_that_differ_from_the_clients(plan):
+    job = plan.jobs[0]
+    path, _ = job.digests[0]
+    forged = RunJob(job.seed, job.mission, job.world, 1.0, ((path, "0" * 64),))
+    outcome = run_job(forged)
+    assert "differs from the client's" in outcome["error"]
+    assert outcome["exit_code"] == 2
+
+
+def test_scheduler_without_dask_is_a_clear_usage_error(plan, monkeypatch):
+    monkeypatch.setitem(sys.modules, "dask.distributed", None)
+    with pytest.raises(UsageError, match="pip install 'waiterbt\\[cluster\\]'"):
+        run_sweep(plan, scheduler="tcp://127.0.0.1:8786")
