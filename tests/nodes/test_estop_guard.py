@@ -84,3 +84,50 @@ tree:
     stopped = [i for i, row in enumerate(ran.trace["event"]) if "estop" in row][0]
     resumed = [i for i, row in enumerate(ran.trace["event"]) if "resume" in row][0]
     assert (resumed - stopped) * 0.05 >= 1.0  # held at least clear_for
+
+
+BLACK_AHEAD = """\
+world: black box ahead
+robot: {start: [0, 0]}
+objects:
+  - box: {at: [1.35, 0], size: [0.2, 2], black: true}
+"""
+
+
+def test_keep_out_stops_short_of_what_the_ir_cannot_see(run, tmp_path):
+    (tmp_path / "black.yaml").write_text(BLACK_AHEAD)
+    mission = """\
+mission: black box
+duration: 30
+world: {world}
+tree:
+  selector:
+    - estop_guard: {{range: 0.3{keep_out}}}
+    - sequence:
+        - accelerate: {{direction: 3}}
+        - wait: {{seconds: 60}}
+"""
+    blind = run(mission.format(world=tmp_path / "black.yaml", keep_out=""))
+    assert blind.summary["collisions"] == 1 and blind.summary["estops"] == 0
+    zone = ", keep_out: [[[1.25, -1], [1.45, 1]]]"
+    kept = run(mission.format(world=tmp_path / "black.yaml", keep_out=zone))
+    assert kept.summary["collisions"] == 0 and kept.summary["estops"] == 1
+    # it triggers when the disc inflated by the 5 cm margin is 0.3 m from the zone, and the
+    # emergency stop from 0.1 m/s takes 1.4 cm more
+    assert 0.3 < 1.25 - (kept.summary["true_final_pose"][0] + 0.25) < 0.35
+
+
+def test_keep_out_must_be_boxes(tmp_path, capsys):
+    from waiterbt.cli import main
+
+    bad = tmp_path / "bad.yaml"
+    bad.write_text(
+        "mission: bad zone\n"
+        "tree:\n"
+        "  selector:\n"
+        "    - estop_guard: {keep_out: [[1, 2]]}\n"
+        "    - wait: {seconds: 1}\n"
+    )
+    assert main(["validate", str(bad)]) == 2
+    err = capsys.readouterr().err
+    assert f"{bad}:4:32: error: 'keep_out[0]' must be a box" in err

@@ -7,6 +7,7 @@ from typing import Any
 
 from py_trees.common import Status
 
+from waiterbt.corridor import Corridor, edge_points, points_clearance
 from waiterbt.errors import Diagnostics
 from waiterbt.nodes.base import Leaf
 from waiterbt.registry import ParamMarks
@@ -17,11 +18,16 @@ class EstopGuard(Leaf):
     """Stop the robot when something is closer than ``range`` in the direction of motion.
 
     Place it first in a (reactive) ``selector`` so it is checked on every tick (report 3.9).
-    Reads: the IR ranges of the two sensors nearest the commanded direction of motion (latest
-    observation; ``-inf``, too close to measure, counts as 0 m; if both have no data (NaN)
-    while moving, that counts as blocked) and the motion engine's state. Commands, when
-    triggered: a stop -- ``emergency`` (the mission's emergency limits, jerk-limited) or
-    ``hard`` (velocity to zero in one step, the report's e-stop); counts one e-stop.
+    Reads: the latest IR ranges and the motion engine's state. With ``sensors: corridor``
+    (default) every sensor's echo that lies in the corridor the robot's disc (plus
+    ``margin``) sweeps along the direction of motion counts, and ``range`` bounds the free
+    distance along the path (``waiterbt/corridor.py``) -- an obstacle at the edge of the path,
+    seen only by a side sensor, stops the robot too. With ``sensors: heading`` only the two
+    sensors nearest the heading count and ``range`` bounds their reading (the report's way).
+    ``-inf`` (too close to measure) counts as 0 m; no data (NaN) from every sensor that faces
+    the motion counts as blocked. Commands, when triggered: a stop -- ``emergency`` (the
+    mission's emergency limits, jerk-limited) or ``hard`` (velocity to zero in one step, the
+    report's e-stop); counts one e-stop.
 
     ``restart`` mode (the cocktail roam): FAILURE while the way is clear or the robot stands
     still, so the selector goes on to its next child; RUNNING from the trigger until the robot
@@ -67,6 +73,29 @@ class EstopGuard(Leaf):
             doc="jerk-limited emergency limits, or zero in one step",
         ),
         Param(
+            "sensors",
+            "choice",
+            default="corridor",
+            choices=("corridor", "heading"),
+            doc="every echo in the swept path, or the two sensors nearest the heading (report)",
+        ),
+        Param(
+            "keep_out",
+            "list",
+            None,
+            (),
+            "boxes [[x0, y0], [x1, y1]] (m, odometry frame) the IR cannot see: kept clear too",
+        ),
+        Param(
+            "margin",
+            "float",
+            "m",
+            0.05,
+            "corridor: extra half-width beyond the robot's radius",
+            min=0.0,
+            max=1.0,
+        ),
+        Param(
             "clear_for",
             "float",
             "s",
@@ -78,11 +107,42 @@ class EstopGuard(Leaf):
 
     @staticmethod
     def check(params: dict[str, Any], marks: ParamMarks, diags: Diagnostics) -> None:
+        zones = params["keep_out"]
+        for i, zone in enumerate(zones):
+            where = zone.mark if hasattr(zone, "mark") else marks.of("keep_out")
+            if not (
+                isinstance(zone, (list, tuple))
+                and len(zone) == 2
+                and all(_is_point(p) for p in zone)
+            ):
+                diags.error(
+                    where,
+                    f"'keep_out[{i}]' must be a box [[x0, y0], [x1, y1]] of two corners in m",
+                    "e.g. keep_out: [[[5.35, -0.55], [5.85, -0.05]]]",
+                )
+            elif zone[0][0] == zone[1][0] or zone[0][1] == zone[1][1]:
+                diags.error(where, f"'keep_out[{i}]' has no area: its corners share x or y")
         if params["mode"] == "restart" and marks.given("clear_for"):
             diags.warning(marks.of("clear_for"), "'clear_for' has no effect in mode restart")
 
-    def __init__(self, name: str, range: float, mode: str, stop: str, clear_for: float):  # noqa: A002
+    def __init__(
+        self,
+        name: str,
+        range: float,  # noqa: A002 - the name missions use
+        mode: str,
+        stop: str,
+        clear_for: float,
+        sensors: str,
+        keep_out: list,
+        margin: float,
+    ):
         super().__init__(name)
+        self.sensors = sensors
+        self.margin_m = margin
+        boxes = [(a[0], a[1], b[0], b[1]) for a, b in keep_out]
+        self.keep_out = edge_points(
+            [(min(x0, x1), min(y0, y1), max(x0, x1), max(y0, y1)) for x0, y0, x1, y1 in boxes]
+        )
         self.range_m = range
         self.mode = mode
         self.stop_kind = stop
@@ -94,9 +154,19 @@ class EstopGuard(Leaf):
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
         self.run = self.context
+        self.corridor = Corridor(self.run.robot)
 
     def blocked(self, vx: float, vy: float) -> bool:
-        ahead = self.run.range_ahead(self.run.sensors_for_heading(vx, vy))
+        run = self.run
+        if self.sensors == "heading":
+            ahead = run.range_ahead(run.sensors_for_heading(vx, vy))
+        else:
+            ahead = self.corridor.clearance(run.obs.ranges, vx, vy, self.margin_m)
+        if len(self.keep_out) and not math.isnan(ahead):
+            zone = points_clearance(
+                self.keep_out, run.pose(), vx, vy, run.robot.radius_m, self.margin_m
+            )
+            ahead = min(ahead, zone)
         return math.isnan(ahead) or ahead < self.range_m
 
     def trigger(self) -> None:
@@ -138,3 +208,11 @@ class EstopGuard(Leaf):
             run.hold = True
             self.clear_since = None
         return Status.FAILURE
+
+
+def _is_point(p: Any) -> bool:
+    return (
+        isinstance(p, (list, tuple))
+        and len(p) == 2
+        and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
+    )
