@@ -59,7 +59,13 @@ class SimDriver(Driver):
         self.glass = Glass.from_config(robot.glass)
         self.base = OmniBase(robot.wheels, robot.sim.motor_lag_s, self.glass, world.start)
         self.ir = IRArray(robot.ir, robot.radius_m, self.scene)
-        self.crowd = Crowd(world.guests, self.field, np.random.default_rng(guest_seq))
+        self.crowd = Crowd(
+            world.guests,
+            self.field,
+            np.random.default_rng(guest_seq),
+            sight_m=robot.radius_m + robot.ir.max_range_m,
+            robot_speed_m_s=self.base.max_speed_m_s,
+        )
         self.t = 0.0
         self.odometry = [0.0, 0.0]
         self.odometry_velocity = (0.0, 0.0)

@@ -75,6 +75,15 @@ class OmniBase:
     def velocity(self) -> tuple[float, float]:
         return (float(self.x[1, 0]), float(self.x[1, 1]))
 
+    @property
+    def max_speed_m_s(self) -> float:
+        """The fastest the base can move in any direction with its wheel limit (m/s), with
+        1 % to spare for the sampling of directions."""
+        angles = np.linspace(0.0, 2.0 * math.pi, 3600, endpoint=False)
+        dirs = np.column_stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)])
+        wheels = np.abs(dirs @ self.inverse.T).max(axis=1)
+        return 1.01 * self.wheel_limit / float(wheels.min())
+
     def wheel_speeds(self, vx: float, vy: float) -> np.ndarray:
         """Wheel speeds in rad/s for a body velocity (no rotation)."""
         return self.inverse @ np.array([vx, vy, 0.0])

@@ -7,7 +7,17 @@ both to step at once) or onto the furniture (the clearance field). A guest alrea
 any contact is the robot's doing. A blocked guest tries headings either side before it
 waits, and a wanderer that stays blocked picks a new destination.
 
-Guests step every ``period_s`` (0.1 s) of simulated time, whatever the simulator's tick.
+Guests step every ``period_s`` (0.1 s) of simulated time, whatever the simulator's tick --
+the ones near the robot. Level of detail: every ``lod_s`` (0.5 s) the moving guests are
+sorted by their distance to the robot. Those farther than :attr:`Crowd.fine_m` take one long
+step of ``lod_s`` there and then stand until the next sort; the others take fine steps until
+then. ``fine_m`` is ``sight_m`` (how far the robot can see or touch, from its centre) plus
+the largest guest radius, a long step of the fastest guest and the robot's own travel in
+``lod_s``: so a far guest stays beyond the robot's sight for the whole interval, and what the
+robot sees always moves in fine steps. Far guests only matter by their statistics (where they
+are when they come near); a long step obeys the same politeness checks, with the room left
+for others sized for it.
+
 Random choices (a wanderer's destinations, speeds and pauses) come from the generator handed
 in, so the crowd is reproducible from the simulator's seed.
 """
@@ -30,10 +40,16 @@ _ARRIVED_M = 0.1
 _GIVE_UP_S = 1.5
 _WANDER_RANGE_M = 4.0
 _SPEED_SPREAD = (0.6, 1.4)  # a wanderer's speed on each walk, relative to its own
+_MARGIN_M = 0.02  # extra room between two guests stepping at once
 
 
 class Crowd:
-    """The guests' positions (``pos``, (G, 2) m) and radii (``radius``, m) and their plans."""
+    """The guests' positions (``pos``, (G, 2) m) and radii (``radius``, m) and their plans.
+
+    ``sight_m`` and ``robot_speed_m_s`` bound what the robot can see and how fast it moves
+    (for the level of detail, see the module docstring); with ``sight_m`` infinite every
+    guest steps every ``period_s``.
+    """
 
     def __init__(
         self,
@@ -42,12 +58,17 @@ class Crowd:
         rng: np.random.Generator,
         keep_off_m: float = 0.1,
         period_s: float = 0.1,
+        lod_s: float = 0.5,
+        sight_m: float = math.inf,
+        robot_speed_m_s: float = 0.0,
     ):
         self.specs = specs
         self.field = field
         self.rng = rng
         self.keep_off_m = keep_off_m
         self.period_s = period_s
+        self._lod_every = max(1, round(lod_s / period_s))
+        self.lod_s = self._lod_every * period_s
         n = len(specs)
         self.pos = np.array([s.start for s in specs], dtype=float).reshape(n, 2)
         self.radius = np.array([s.radius for s in specs], dtype=float)
@@ -56,22 +77,30 @@ class Crowd:
         self.kind = kind[self.moving]
         m = len(self.moving)
         self.speed = np.array([specs[i].speed for i in self.moving], dtype=float)
-        top_speed = self.speed * np.where(self.kind == WANDER, _SPEED_SPREAD[1], 1.0)
+        self._top = self.speed * np.where(self.kind == WANDER, _SPEED_SPREAD[1], 1.0)
         #: the fastest any guest moves, m/s (the simulator's collision bound uses it)
-        self.max_speed = float(top_speed.max()) if m else 0.0
-        reach = np.zeros(n)
-        reach[self.moving] = top_speed * period_s
-        # a moving guest keeps this far (centre to centre) from every other guest
-        gap = self.radius[self.moving, None] + self.radius[None, :] + reach[self.moving, None]
-        self._gap2 = (gap + reach[None, :] + 0.02) ** 2
-        self._gap2[np.arange(m), self.moving] = -1.0  # never blocked by itself
+        self.max_speed = float(self._top.max()) if m else 0.0
+        #: moving guests farther than this from the robot (centre to centre, m) step coarsely
+        self.fine_m = (
+            sight_m
+            + (float(self.radius.max()) if n else 0.0)
+            + (self.max_speed + robot_speed_m_s) * self.lod_s
+        )
         self._r = self.radius[self.moving]
+        # columns: every guest, then the robot (its radius is added per step)
+        self._rsum = np.zeros((m, n + 1))
+        self._rsum[:, :n] = self._r[:, None] + self.radius[None, :]
+        self._rsum[:, n] = self._r
+        self._gap0 = self._rsum + _MARGIN_M
+        self._rows = np.arange(m)
+        self._fine = self._rows
+        self._steps = 0
         self.target = self.pos[self.moving].copy()
         self.wait_s = np.zeros(m)
         self.blocked_s = np.zeros(m)
         self.leg = np.ones(m, dtype=int)
         self._free: dict[float, np.ndarray] = {}
-        c, s = np.cos(_TURNS), np.sin(_TURNS)
+        c, s = np.cos(_TURNS[1:]), np.sin(_TURNS[1:])
         self._rotations = np.stack([np.stack([c, -s], axis=1), np.stack([s, c], axis=1)], axis=1)
         self._clock_s = 0.0
         for k, i in enumerate(self.moving):
@@ -106,44 +135,81 @@ class Crowd:
         while self._clock_s >= self.period_s - 1e-12:
             self._clock_s -= self.period_s
             if len(self.moving):
-                self._step(self.period_s, np.asarray(robot_xy, dtype=float), robot_radius_m)
+                self._period(robot_xy, robot_radius_m)
 
-    def _step(self, dt_s: float, robot: np.ndarray, robot_r: float) -> None:
-        self.wait_s = np.maximum(self.wait_s - dt_s, 0.0)
-        here = self.pos[self.moving]
-        to_go = self.target - here
+    def _period(self, robot_xy: tuple[float, float], robot_r: float) -> None:
+        """One ``period_s``: every ``lod_s`` sort and step them all, else only the near."""
+        robot = np.array(robot_xy, dtype=float)
+        if self._steps % self._lod_every == 0:
+            rel = self.pos[self.moving] - robot
+            far = np.einsum("kj,kj->k", rel, rel) > self.fine_m * self.fine_m
+            self._fine = np.flatnonzero(~far)
+            self._step(self._rows, np.where(far, self.lod_s, self.period_s), robot, robot_r)
+        elif len(self._fine):
+            self._step(self._fine, np.full(len(self._fine), self.period_s), robot, robot_r)
+        self._steps += 1
+
+    def _step(self, idx: np.ndarray, dt: np.ndarray, robot: np.ndarray, robot_r: float) -> None:
+        """Moving guests ``idx`` (sorted) step, each for its ``dt`` (s)."""
+        wait = np.maximum(self.wait_s[idx] - dt, 0.0)
+        self.wait_s[idx] = wait
+        here = self.pos[self.moving[idx]]
+        to_go = self.target[idx] - here
         dist = np.sqrt(np.einsum("kj,kj->k", to_go, to_go))
         arrived = dist < _ARRIVED_M
         if arrived.any():
-            for k in np.flatnonzero(arrived):
+            for k in idx[arrived]:
                 self._arrive(int(k))
-            to_go = self.target - here
+            wait = self.wait_s[idx]
+            to_go = self.target[idx] - here
             dist = np.sqrt(np.einsum("kj,kj->k", to_go, to_go))
-        walking = (self.wait_s == 0.0) & (dist >= _ARRIVED_M)
-        if not walking.any():
-            return
-        near = _Near(self, here, robot, robot_r)
-        heading = to_go / np.maximum(dist, 1e-12)[:, None] + _PUSH * near.push()
+        walking = (wait == 0.0) & (dist >= _ARRIVED_M)
+        if not walking.all():
+            if not walking.any():
+                return
+            idx, dt, here, to_go, dist = (a[walking] for a in (idx, dt, here, to_go, dist))
+        guests = self.moving[idx]
+        others = np.concatenate([self.pos, robot[None]])  # (G + 1, 2): the robot last
+        rel = here[:, None, :] - others  # (M, G + 1, 2)
+        d2 = np.einsum("kgj,kgj->kg", rel, rel)
+        # pull to the destination, push from anyone near (a simple social force)
+        d = np.sqrt(d2)
+        rsum = self._rsum[idx]
+        rsum[:, -1] += robot_r
+        weight = np.minimum(np.maximum(1.0 - (d - rsum) * (1.0 / _PERSONAL_M), 0.0), 1.0)
+        push = np.einsum("kg,kgj->kj", weight / np.maximum(d, 1e-9), rel)  # own term: rel 0
+        heading = to_go / dist[:, None] + _PUSH * push
         norm = np.sqrt(np.einsum("kj,kj->k", heading, heading))
-        move = heading * (np.minimum(self.speed * dt_s, dist) / np.maximum(norm, 1e-12))[:, None]
-        moves = walking & self._allowed(here + move, near)
-        self.pos[self.moving[moves]] = (here + move)[moves]
-        stuck = walking & ~moves
+        move = heading * (np.minimum(self.speed[idx] * dt, dist) / np.maximum(norm, 1e-12))[:, None]
+        # the room to leave: both bodies, both steps (others stand still unless stepping now)
+        reach = np.zeros(len(others))
+        reach[guests] = self._top[idx] * dt
+        gap = self._gap0[idx] + reach + reach[guests, None]
+        gap[:, -1] = self._r[idx] + robot_r + self.keep_off_m
+        gap2 = gap * gap
+        gap2[np.arange(len(idx)), guests] = -1.0  # never blocked by itself
+        r_field = self._r[idx] + self.field.error_m
+        options = here + move
+        ok = self._allowed(options, others, gap2, d2, r_field)
+        self.pos[guests[ok]] = options[ok]
+        stuck = ~ok
         if stuck.any():
             # the step turned either side, for the blocked only: (turns, stuck, 2)
-            idx = np.flatnonzero(stuck)
-            options = here[idx][None] + np.einsum("tab,kb->tka", self._rotations, move[idx])
-            ok = self._allowed(options, near.subset(idx))
-            turned = ok.any(axis=0)
-            choice = np.argmax(ok, axis=0)
-            self.pos[self.moving[idx[turned]]] = options[choice[turned], np.flatnonzero(turned)]
-            stuck[idx[turned]] = False
-        self.blocked_s[walking & ~stuck] = 0.0
-        self.blocked_s[stuck] += dt_s
-        for k in np.flatnonzero(stuck & (self.blocked_s > _GIVE_UP_S)):
-            # a wanderer goes somewhere else; a walker heads for its next waypoint instead
-            self._arrive(int(k))
-            self.blocked_s[k] = 0.0
+            s = np.flatnonzero(stuck)
+            turned_options = here[s] + np.einsum("tab,kb->tka", self._rotations, move[s])
+            turned_ok = self._allowed(turned_options, others, gap2[s], d2[s], r_field[s])
+            turned = turned_ok.any(axis=0)
+            choice = np.argmax(turned_ok, axis=0)
+            self.pos[guests[s[turned]]] = turned_options[choice[turned], np.flatnonzero(turned)]
+            stuck[s[turned]] = False
+        self.blocked_s[idx[~stuck]] = 0.0
+        if stuck.any():
+            blocked = idx[stuck]
+            self.blocked_s[blocked] += dt[stuck]
+            for k in blocked[self.blocked_s[blocked] > _GIVE_UP_S]:
+                # a wanderer goes somewhere else; a walker heads for its next waypoint instead
+                self._arrive(int(k))
+                self.blocked_s[k] = 0.0
 
     def _arrive(self, k: int) -> None:
         if self.kind[k] == WAYPOINTS:
@@ -153,57 +219,20 @@ class Crowd:
         else:
             self._new_destination(k)
 
-    def _allowed(self, options: np.ndarray, near: _Near) -> np.ndarray:
-        """May each moving guest step to its option? ``options`` is (..., M, 2) for the M
-        guests of ``near``; the mask has the leading shape of ``options``."""
-        keep2 = (near.r + near.robot_r + self.keep_off_m) ** 2
-        new = options - near.robot
-        d2_new = np.einsum("...j,...j->...", new, new)
-        ok = (d2_new >= keep2) | (d2_new > near.robot_d2)
-        ok &= self.field.many(options) > near.r + self.field.error_m
-        rel = options[..., None, :] - self.pos
-        d2 = np.einsum("...j,...j->...", rel, rel)
-        ok &= ((d2 >= near.gap2) | (d2 > near.d2)).all(axis=-1)
+    def _allowed(
+        self,
+        options: np.ndarray,
+        others: np.ndarray,
+        gap2: np.ndarray,
+        d2: np.ndarray,
+        r_field: np.ndarray,
+    ) -> np.ndarray:
+        """May each stepping guest go to its option? ``options`` is (..., M, 2); ``gap2`` and
+        ``d2`` (M, G + 1) the squared room to leave to everyone and their squared distance
+        now; ``r_field`` (M,) the clearance needed. The mask has the leading shape of
+        ``options``. A step that brings a guest no nearer to someone is always allowed."""
+        ok = self.field.many(options) > r_field
+        rel = options[..., None, :] - others
+        new = np.einsum("...j,...j->...", rel, rel)
+        ok &= ((new >= gap2) | (new > d2)).all(axis=-1)
         return ok
-
-
-class _Near:
-    """Where everyone is relative to the moving guests, before they step."""
-
-    def __init__(self, crowd: Crowd, here: np.ndarray, robot: np.ndarray, robot_r: float):
-        self.crowd = crowd
-        self.here = here
-        self.robot, self.robot_r = robot, robot_r
-        self.r = crowd._r
-        self.gap2 = crowd._gap2
-        self.rel = here[:, None, :] - crowd.pos[None, :, :]  # (M, G, 2)
-        self.d2 = np.einsum("kgj,kgj->kg", self.rel, self.rel)
-        self.robot_rel = here - robot
-        self.robot_d2 = np.einsum("kj,kj->k", self.robot_rel, self.robot_rel)
-
-    def subset(self, idx: np.ndarray) -> _Near:
-        out = object.__new__(_Near)
-        out.crowd, out.here, out.robot, out.robot_r = (
-            self.crowd,
-            self.here[idx],
-            self.robot,
-            self.robot_r,
-        )
-        out.r, out.gap2, out.rel, out.d2 = self.r[idx], self.gap2[idx], self.rel[idx], self.d2[idx]
-        out.robot_rel, out.robot_d2 = self.robot_rel[idx], self.robot_d2[idx]
-        return out
-
-    def push(self) -> np.ndarray:
-        """(M, 2): away from the guests and the robot within personal distance, stronger the
-        closer they are (a simple social force)."""
-        crowd = self.crowd
-        d = np.sqrt(self.d2)
-        surface = d - (self.r[:, None] + crowd.radius[None, :])
-        weight = np.maximum(1.0 - surface * (1.0 / _PERSONAL_M), 0.0)
-        weight = np.minimum(weight, 1.0) / np.maximum(d, 1e-9)
-        weight[np.arange(len(self.here)), crowd.moving] = 0.0
-        push = np.einsum("kg,kgj->kj", weight, self.rel)
-        d_robot = np.sqrt(self.robot_d2)
-        w_robot = 1.0 - (d_robot - self.r - self.robot_r) * (1.0 / _PERSONAL_M)
-        w_robot = np.minimum(np.maximum(w_robot, 0.0), 1.0) / np.maximum(d_robot, 1e-9)
-        return push + w_robot[:, None] * self.robot_rel
