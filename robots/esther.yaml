@@ -16,6 +16,8 @@ ir:                       # TeraRanger Multiflex, 8 IR time-of-flight sensors
   noise_sigma: 0.01 m     # simulator only
   dropout: 0.002          # simulator only: chance a reading is lost
   max_age: 0.2 s          # no valid frame for this long: command zero and stop (exit 3)
+  rate: 50 Hz             # measurements per second, shared by the active sensors: a full frame
+                          # of 8 every 0.16 s (the simulator's frame rate; HARDWARE.md)
   # sensors covering each direction 1..8 (SPEC section 2); waiterbt takes their minimum
   cover: [[0, 1], [2, 3], [3, 4], [7, 0], [4, 5], [6, 7], [1, 2], [5, 6]]
 

@@ -76,6 +76,7 @@ class IRConfig:
     noise_sigma_m: float = 0.01
     dropout_prob: float = 0.002
     max_age_s: float = 0.2
+    rate_hz: float = 50.0  # the array's measurement rate, shared by its active sensors
     cover: dict[int, tuple[int, ...]] = field(default_factory=lambda: dict(COVER_SENSORS))
 
 
@@ -141,6 +142,9 @@ _IR = [
         "dropout", "float", None, 0.002, "chance a reading is lost (simulator)", min=0.0, max=1.0
     ),
     Param("max_age", "float", "s", 0.2, "a frame older than this stops the robot", min=0.01),
+    Param(
+        "rate", "float", "Hz", 50.0, "measurement rate, divided among the sensors", min=0.1, max=1e4
+    ),
     Param("cover", "list", None, None, "sensors covering each direction 1..8 (8 lists)"),
 ]
 _WHEELS = [
@@ -248,6 +252,7 @@ def parse_robot(doc: Any, name: str, diags: Diagnostics) -> RobotProfile | None:
             noise_sigma_m=ir["noise_sigma"],
             dropout_prob=ir["dropout"],
             max_age_s=ir["max_age"],
+            rate_hz=ir["rate"],
             cover=cover,
         ),
         wheels=WheelConfig(

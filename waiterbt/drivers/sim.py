@@ -5,8 +5,9 @@
 (:mod:`waiterbt.sim.base`), the glass's slosh (:mod:`waiterbt.slosh`), the IR array
 (:mod:`waiterbt.sim.raycast`), polite guests (:mod:`waiterbt.sim.guests`) and collisions.
 
-- ``read()`` returns the IR ranges at the robot's true place (noise, dropouts, range limits)
-  and the odometry pose and velocity, in the start frame (the robot starts at (0, 0)).
+- ``read()`` returns the latest IR frame (noise, dropouts, range limits; a new frame every
+  ``sensors / ir.rate_hz`` s, 0.16 s, as on the Multiflex, so ranges are up to one frame
+  old) and the odometry pose and velocity, in the start frame (the robot starts at (0, 0)).
 - ``command(vx, vy)`` sets the body velocity in m/s, held until the next command.
 - ``advance(dt_s)`` moves the simulated clock on by ``dt_s``: the base, the liquid and the
   guests. There is no wall clock anywhere. When the robot's disc would touch a wall, an
@@ -36,7 +37,7 @@ from waiterbt.sim.raycast import IRArray, disc_gap, sweep_disc
 from waiterbt.sim.world import EMPTY, World, check_start
 from waiterbt.slosh import Glass
 
-_BLOCK = 512  # random numbers are drawn this many ticks at a time
+_BLOCK = 512  # random numbers are drawn this many IR frames at a time
 _BACK_OFF_M = 1e-6  # a stopped robot rests this far short of the contact
 
 
@@ -79,6 +80,9 @@ class SimDriver(Driver):
         self._noise = np.zeros((0, 8))
         self._lost = np.zeros((0, 8), dtype=bool)
         self._draw = 0
+        self._frame_s = self.ir.sensors / robot.ir.rate_hz
+        self._frame = -1
+        self._ranges: tuple[float, ...] = ()
         slip = robot.sim.odometry_slip
         self._slip = slip
         if slip > 0:
@@ -104,8 +108,22 @@ class SimDriver(Driver):
             raise DriverError("simulator", None, "used after close()")
 
     def read(self) -> Observation:
-        """The IR ranges at the true position and the odometry, at the simulated time."""
+        """The latest IR frame and the odometry, at the simulated time.
+
+        Like the Multiflex, the array measures a new frame of all its sensors every
+        ``sensors / ir.rate_hz`` seconds (0.16 s for 8 at 50 Hz); between frames the last
+        one is returned again, so the ranges are up to one frame old. A frame is cast at the
+        robot's true place at the first ``read()`` at or after its time.
+        """
         self._check_open()
+        frame = math.floor(self.t / self._frame_s + 1e-9)
+        if frame != self._frame:
+            self._frame = frame
+            self._ranges = self._measure()
+        return Observation(self.t, self._ranges, tuple(self.odometry), self.odometry_velocity)
+
+    def _measure(self) -> tuple[float, ...]:
+        """One IR frame: true ranges, noise, dropouts and range limits."""
         if self._draw >= len(self._noise):
             ir = self.robot.ir
             shape = (_BLOCK, self.ir.sensors)
@@ -117,8 +135,7 @@ class SimDriver(Driver):
         x, y = self.base.position
         crowd = self.crowd
         true_m = self.ir.true_ranges(x, y, crowd.pos, crowd.radius)
-        ranges = self.ir.measure(true_m, self._noise[k], self._lost[k])
-        return Observation(self.t, ranges, tuple(self.odometry), self.odometry_velocity)
+        return self.ir.measure(true_m, self._noise[k], self._lost[k])
 
     def command(self, vx: float, vy: float) -> None:
         """Command the body velocity (m/s) until the next command."""
