@@ -49,6 +49,7 @@ class MissionContext:
     events: list[str] = field(default_factory=list)
     rng: random.Random = field(init=False)
     namespace: str = field(init=False)
+    _nearest: dict[float, tuple[int, ...]] = field(init=False, default_factory=dict, repr=False)
 
     def __post_init__(self) -> None:
         self.rng = random.Random(self.seed)
@@ -81,9 +82,15 @@ class MissionContext:
     def sensors_for_heading(self, vx: float, vy: float) -> tuple[int, ...]:
         """The two sensors whose bearings are nearest the heading of (vx, vy)."""
         heading = math.degrees(math.atan2(vy, vx))
-        bearings = self.robot.ir.bearings_deg
-        order = sorted(range(len(bearings)), key=lambda i: _angle_gap(bearings[i], heading))
-        return tuple(order[:2])
+        pair = self._nearest.get(heading)
+        if pair is None:
+            # a run keeps a few headings (8 directions, ramps along each): remember them
+            if len(self._nearest) > 256:
+                self._nearest.clear()
+            bearings = self.robot.ir.bearings_deg
+            order = sorted(range(len(bearings)), key=lambda i: _angle_gap(bearings[i], heading))
+            pair = self._nearest[heading] = tuple(order[:2])
+        return pair
 
     def range_ahead(self, sensors: Sequence[int], report_mean: bool = False) -> float:
         """The range seen by ``sensors`` now (m): their minimum, or the mean (report style).

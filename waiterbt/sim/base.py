@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from waiterbt.kinematics import forward_matrix, inverse_matrix, saturate
+from waiterbt.kinematics import forward_matrix, inverse_matrix
 from waiterbt.robot import WheelConfig
 from waiterbt.sim.lti import zoh
 from waiterbt.slosh import Glass
@@ -40,6 +40,7 @@ class OmniBase:
         self.wheel_limit = wheels.max_speed_rad_s
         self.inverse = inverse_matrix(wheels.angles_rad, wheels.radius_m, wheels.base_m)
         self.forward = forward_matrix(wheels.angles_rad, wheels.radius_m, wheels.base_m)
+        self._wheel_rows = [(float(a), float(b)) for a, b in self.inverse[:, :2]]
         self.x = np.zeros((4, 2))  # rows p, v, eta, eta'; columns: axes x, y
         self.x[0] = start
         self.u = np.zeros(2)  # saturated commanded body velocity, m/s
@@ -91,8 +92,10 @@ class OmniBase:
     def command(self, vx: float, vy: float) -> None:
         """Set the commanded body velocity (m/s), scaled down if a wheel would exceed its
         limit. With no motor lag the velocity changes at once, kicking the liquid."""
-        wheels, _ = saturate(self.wheel_speeds(vx, vy), self.wheel_limit)
-        self.u = (self.forward @ wheels)[:2]
+        # saturate() in plain floats: one command per tick, three wheels
+        peak = max(abs(a * vx + b * vy) for a, b in self._wheel_rows)
+        factor = self.wheel_limit / peak if peak > self.wheel_limit else 1.0
+        self.u = np.array([vx * factor, vy * factor])
         if self.lag_s == 0:
             self._kick(self.u - self.x[1])
             self.x[1] = self.u
