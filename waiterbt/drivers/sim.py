@@ -82,6 +82,7 @@ class SimDriver(Driver):
         self._draw = 0
         self._frame_s = self.ir.sensors / robot.ir.rate_hz
         self._frame = -1
+        self._guests_clear = (0.0, 0.0, 0.0, -math.inf)  # (x, y, t, clearance) last measured
         self._ranges: tuple[float, ...] = ()
         slip = robot.sim.odometry_slip
         self._slip = slip
@@ -183,15 +184,25 @@ class SimDriver(Driver):
         self.t += dt_s
 
     def _near(self, p: tuple[float, float], reach_m: float) -> bool:
-        """Could the disc reaching ``reach_m`` around ``p`` touch anything?"""
+        """Could the disc reaching ``reach_m`` around ``p`` touch anything?
+
+        The guests are measured exactly only when a bound says they might be near: the
+        clearance found last time, less how far the robot and the fastest guest (one whole
+        long step included) can have come since.
+        """
         if self.field.at(p[0], p[1]) <= reach_m + self.field.error_m:
             return True
         crowd = self.crowd
-        if len(crowd.radius):
-            rel = crowd.pos - p
-            gap = np.einsum("gj,gj->g", rel, rel) - (crowd.radius + reach_m) ** 2
-            return bool(gap.min() <= 0)
-        return False
+        if not len(crowd.radius):
+            return False
+        x0, y0, t0, clear0 = self._guests_clear
+        moved = math.hypot(p[0] - x0, p[1] - y0) + crowd.max_speed * (self.t - t0 + crowd.lod_s)
+        if clear0 - moved > reach_m:
+            return False
+        rel = crowd.pos - p
+        clear = float((np.sqrt(np.einsum("gj,gj->g", rel, rel)) - crowd.radius).min())
+        self._guests_clear = (p[0], p[1], self.t, clear)
+        return clear <= reach_m
 
     def _odometry(self, p0: tuple[float, float], p1: tuple[float, float], dt_s: float) -> None:
         """Dead reckoning from the wheels; with slip, each wheel's turn is off by a random
