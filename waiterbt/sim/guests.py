@@ -5,7 +5,9 @@ bring it within ``keep_off_m`` of the robot's disc, too near another guest (leav
 both to step at once) or onto the furniture (the clearance field). A guest already too close
 (because the robot came to it) may only step away. So a guest never walks into the robot:
 any contact is the robot's doing. A blocked guest tries headings either side before it
-waits, and a wanderer that stays blocked picks a new destination.
+waits. A guest that stays blocked (1.5 s), or has only been able to step aside for 3 s (it
+circles someone standing at its destination), gives up: a wanderer picks a new destination,
+a walker heads for its next waypoint.
 
 Guests step every ``period_s`` (0.1 s) of simulated time, whatever the simulator's tick --
 the ones near the robot. Level of detail: every ``lod_s`` (0.5 s) the moving guests are
@@ -37,7 +39,8 @@ _TURNS = np.radians([0.0, 40.0, -40.0, 80.0, -80.0, 120.0, -120.0])
 _PERSONAL_M = 0.4  # guests steer away from anyone whose body is closer than this
 _PUSH = 0.5  # how strongly, relative to the pull of the destination
 _ARRIVED_M = 0.1
-_GIVE_UP_S = 1.5
+_GIVE_UP_S = 1.5  # a guest that cannot step at all for this long goes elsewhere
+_DETOUR_S = 3.0  # and so does one that has only stepped aside for this long
 _WANDER_RANGE_M = 4.0
 _SPEED_SPREAD = (0.6, 1.4)  # a wanderer's speed on each walk, relative to its own
 _MARGIN_M = 0.02  # extra room between two guests stepping at once
@@ -98,6 +101,7 @@ class Crowd:
         self.target = self.pos[self.moving].copy()
         self.wait_s = np.zeros(m)
         self.blocked_s = np.zeros(m)
+        self.detour_s = np.zeros(m)
         self.leg = np.ones(m, dtype=int)
         self._free: dict[float, np.ndarray] = {}
         c, s = np.cos(_TURNS[1:]), np.sin(_TURNS[1:])
@@ -128,6 +132,7 @@ class Crowd:
         self.speed[k] = spec.speed * self.rng.uniform(*_SPEED_SPREAD)
         self.wait_s[k] = self.rng.exponential(spec.pause_s) if spec.pause_s > 0 else 0.0
         self.blocked_s[k] = 0.0
+        self.detour_s[k] = 0.0
 
     def step(self, dt_s: float, robot_xy: tuple[float, float], robot_radius_m: float) -> None:
         """Let ``dt_s`` seconds pass; guests step whenever a whole period has gone by."""
@@ -192,24 +197,29 @@ class Crowd:
         options = here + move
         ok = self._allowed(options, others, gap2, d2, r_field)
         self.pos[guests[ok]] = options[ok]
-        stuck = ~ok
-        if stuck.any():
-            # the step turned either side, for the blocked only: (turns, stuck, 2)
-            s = np.flatnonzero(stuck)
-            turned_options = here[s] + np.einsum("tab,kb->tka", self._rotations, move[s])
-            turned_ok = self._allowed(turned_options, others, gap2[s], d2[s], r_field[s])
-            turned = turned_ok.any(axis=0)
-            choice = np.argmax(turned_ok, axis=0)
-            self.pos[guests[s[turned]]] = turned_options[choice[turned], np.flatnonzero(turned)]
-            stuck[s[turned]] = False
-        self.blocked_s[idx[~stuck]] = 0.0
-        if stuck.any():
-            blocked = idx[stuck]
-            self.blocked_s[blocked] += dt[stuck]
-            for k in blocked[self.blocked_s[blocked] > _GIVE_UP_S]:
-                # a wanderer goes somewhere else; a walker heads for its next waypoint instead
-                self._arrive(int(k))
-                self.blocked_s[k] = 0.0
+        if ok.all():
+            self.blocked_s[idx] = 0.0
+            self.detour_s[idx] = 0.0
+            return
+        self.detour_s[idx[ok]] = 0.0
+        # the step turned either side, for the refused only: (turns, refused, 2)
+        s = np.flatnonzero(~ok)
+        turned_options = here[s] + np.einsum("tab,kb->tka", self._rotations, move[s])
+        turned_ok = self._allowed(turned_options, others, gap2[s], d2[s], r_field[s])
+        turned = turned_ok.any(axis=0)
+        choice = np.argmax(turned_ok, axis=0)
+        self.pos[guests[s[turned]]] = turned_options[choice[turned], np.flatnonzero(turned)]
+        aside, stuck = idx[s[turned]], idx[s[~turned]]
+        self.blocked_s[idx[ok]] = 0.0
+        self.blocked_s[aside] = 0.0
+        self.blocked_s[stuck] += dt[s[~turned]]
+        self.detour_s[aside] += dt[s[turned]]
+        give_up = (self.blocked_s[idx] > _GIVE_UP_S) | (self.detour_s[idx] > _DETOUR_S)
+        for k in idx[give_up]:
+            # a wanderer goes somewhere else; a walker heads for its next waypoint instead
+            self._arrive(int(k))
+            self.blocked_s[k] = 0.0
+            self.detour_s[k] = 0.0
 
     def _arrive(self, k: int) -> None:
         if self.kind[k] == WAYPOINTS:
