@@ -5,8 +5,9 @@
 (:mod:`waiterbt.sim.base`), the glass's slosh (:mod:`waiterbt.slosh`), the IR array
 (:mod:`waiterbt.sim.raycast`), polite guests (:mod:`waiterbt.sim.guests`) and collisions.
 
-- ``read()`` returns the IR ranges at the robot's true place (noise, dropouts, range limits)
-  and the odometry pose and velocity, in the start frame (the robot starts at (0, 0)).
+- ``read()`` returns the latest IR frame (noise, dropouts, range limits; a new frame every
+  ``sensors / ir.rate_hz`` s, 0.16 s, as on the Multiflex, so ranges are up to one frame
+  old) and the odometry pose and velocity, in the start frame (the robot starts at (0, 0)).
 - ``command(vx, vy)`` sets the body velocity in m/s, held until the next command.
 - ``advance(dt_s)`` moves the simulated clock on by ``dt_s``: the base, the liquid and the
   guests. There is no wall clock anywhere. When the robot's disc would touch a wall, an
@@ -36,7 +37,7 @@ from waiterbt.sim.raycast import IRArray, disc_gap, sweep_disc
 from waiterbt.sim.world import EMPTY, World, check_start
 from waiterbt.slosh import Glass
 
-_BLOCK = 512  # random numbers are drawn this many ticks at a time
+_BLOCK = 512  # random numbers are drawn this many IR frames at a time
 _BACK_OFF_M = 1e-6  # a stopped robot rests this far short of the contact
 
 
@@ -59,7 +60,13 @@ class SimDriver(Driver):
         self.glass = Glass.from_config(robot.glass)
         self.base = OmniBase(robot.wheels, robot.sim.motor_lag_s, self.glass, world.start)
         self.ir = IRArray(robot.ir, robot.radius_m, self.scene)
-        self.crowd = Crowd(world.guests, self.field, np.random.default_rng(guest_seq))
+        self.crowd = Crowd(
+            world.guests,
+            self.field,
+            np.random.default_rng(guest_seq),
+            sight_m=robot.radius_m + robot.ir.max_range_m,
+            robot_speed_m_s=self.base.max_speed_m_s,
+        )
         self.t = 0.0
         self.odometry = [0.0, 0.0]
         self.odometry_velocity = (0.0, 0.0)
@@ -73,6 +80,10 @@ class SimDriver(Driver):
         self._noise = np.zeros((0, 8))
         self._lost = np.zeros((0, 8), dtype=bool)
         self._draw = 0
+        self._frame_s = self.ir.sensors / robot.ir.rate_hz
+        self._frame = -1
+        self._guests_clear = (0.0, 0.0, 0.0, -math.inf)  # (x, y, t, clearance) last measured
+        self._ranges: tuple[float, ...] = ()
         slip = robot.sim.odometry_slip
         self._slip = slip
         if slip > 0:
@@ -98,8 +109,22 @@ class SimDriver(Driver):
             raise DriverError("simulator", None, "used after close()")
 
     def read(self) -> Observation:
-        """The IR ranges at the true position and the odometry, at the simulated time."""
+        """The latest IR frame and the odometry, at the simulated time.
+
+        Like the Multiflex, the array measures a new frame of all its sensors every
+        ``sensors / ir.rate_hz`` seconds (0.16 s for 8 at 50 Hz); between frames the last
+        one is returned again, so the ranges are up to one frame old. A frame is cast at the
+        robot's true place at the first ``read()`` at or after its time.
+        """
         self._check_open()
+        frame = math.floor(self.t / self._frame_s + 1e-9)
+        if frame != self._frame:
+            self._frame = frame
+            self._ranges = self._measure()
+        return Observation(self.t, self._ranges, tuple(self.odometry), self.odometry_velocity)
+
+    def _measure(self) -> tuple[float, ...]:
+        """One IR frame: true ranges, noise, dropouts and range limits."""
         if self._draw >= len(self._noise):
             ir = self.robot.ir
             shape = (_BLOCK, self.ir.sensors)
@@ -111,8 +136,7 @@ class SimDriver(Driver):
         x, y = self.base.position
         crowd = self.crowd
         true_m = self.ir.true_ranges(x, y, crowd.pos, crowd.radius)
-        ranges = self.ir.measure(true_m, self._noise[k], self._lost[k])
-        return Observation(self.t, ranges, tuple(self.odometry), self.odometry_velocity)
+        return self.ir.measure(true_m, self._noise[k], self._lost[k])
 
     def command(self, vx: float, vy: float) -> None:
         """Command the body velocity (m/s) until the next command."""
@@ -160,15 +184,25 @@ class SimDriver(Driver):
         self.t += dt_s
 
     def _near(self, p: tuple[float, float], reach_m: float) -> bool:
-        """Could the disc reaching ``reach_m`` around ``p`` touch anything?"""
+        """Could the disc reaching ``reach_m`` around ``p`` touch anything?
+
+        The guests are measured exactly only when a bound says they might be near: the
+        clearance found last time, less how far the robot and the fastest guest (one whole
+        long step included) can have come since.
+        """
         if self.field.at(p[0], p[1]) <= reach_m + self.field.error_m:
             return True
         crowd = self.crowd
-        if len(crowd.radius):
-            rel = crowd.pos - p
-            gap = np.einsum("gj,gj->g", rel, rel) - (crowd.radius + reach_m) ** 2
-            return bool(gap.min() <= 0)
-        return False
+        if not len(crowd.radius):
+            return False
+        x0, y0, t0, clear0 = self._guests_clear
+        moved = math.hypot(p[0] - x0, p[1] - y0) + crowd.max_speed * (self.t - t0 + crowd.lod_s)
+        if clear0 - moved > reach_m:
+            return False
+        rel = crowd.pos - p
+        clear = float((np.sqrt(np.einsum("gj,gj->g", rel, rel)) - crowd.radius).min())
+        self._guests_clear = (p[0], p[1], self.t, clear)
+        return clear <= reach_m
 
     def _odometry(self, p0: tuple[float, float], p1: tuple[float, float], dt_s: float) -> None:
         """Dead reckoning from the wheels; with slip, each wheel's turn is off by a random

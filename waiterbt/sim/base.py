@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from waiterbt.kinematics import forward_matrix, inverse_matrix, saturate
+from waiterbt.kinematics import forward_matrix, inverse_matrix
 from waiterbt.robot import WheelConfig
 from waiterbt.sim.lti import zoh
 from waiterbt.slosh import Glass
@@ -40,6 +40,7 @@ class OmniBase:
         self.wheel_limit = wheels.max_speed_rad_s
         self.inverse = inverse_matrix(wheels.angles_rad, wheels.radius_m, wheels.base_m)
         self.forward = forward_matrix(wheels.angles_rad, wheels.radius_m, wheels.base_m)
+        self._wheel_rows = [(float(a), float(b)) for a, b in self.inverse[:, :2]]
         self.x = np.zeros((4, 2))  # rows p, v, eta, eta'; columns: axes x, y
         self.x[0] = start
         self.u = np.zeros(2)  # saturated commanded body velocity, m/s
@@ -75,6 +76,15 @@ class OmniBase:
     def velocity(self) -> tuple[float, float]:
         return (float(self.x[1, 0]), float(self.x[1, 1]))
 
+    @property
+    def max_speed_m_s(self) -> float:
+        """The fastest the base can move in any direction with its wheel limit (m/s), with
+        1 % to spare for the sampling of directions."""
+        angles = np.linspace(0.0, 2.0 * math.pi, 3600, endpoint=False)
+        dirs = np.column_stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)])
+        wheels = np.abs(dirs @ self.inverse.T).max(axis=1)
+        return 1.01 * self.wheel_limit / float(wheels.min())
+
     def wheel_speeds(self, vx: float, vy: float) -> np.ndarray:
         """Wheel speeds in rad/s for a body velocity (no rotation)."""
         return self.inverse @ np.array([vx, vy, 0.0])
@@ -82,8 +92,10 @@ class OmniBase:
     def command(self, vx: float, vy: float) -> None:
         """Set the commanded body velocity (m/s), scaled down if a wheel would exceed its
         limit. With no motor lag the velocity changes at once, kicking the liquid."""
-        wheels, _ = saturate(self.wheel_speeds(vx, vy), self.wheel_limit)
-        self.u = (self.forward @ wheels)[:2]
+        # saturate() in plain floats: one command per tick, three wheels
+        peak = max(abs(a * vx + b * vy) for a, b in self._wheel_rows)
+        factor = self.wheel_limit / peak if peak > self.wheel_limit else 1.0
+        self.u = np.array([vx * factor, vy * factor])
         if self.lag_s == 0:
             self._kick(self.u - self.x[1])
             self.x[1] = self.u
