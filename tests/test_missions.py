@@ -80,7 +80,7 @@ def test_hallway_at_1_2_m_docks_without_an_estop(run):
     """The report's 1.2 m run ended in an e-stop; here the whole S-curve fits.
 
     At 1.2 m the robot ramps up over 0.1 m (2 s at a = j = 0.1), cruises until the front
-    sensors read below 0.8 m, and its 0.1 m smooth stop ends about 0.65 m from the box, well
+    sensors read below 0.8 m, and its 0.1 m smooth stop ends about 0.63 m from the box, well
     outside the 0.3 m e-stop range: it docks, like the longer hallways, after 0.55 m (the
     report measured 0.55 m for its fifth run).
     """

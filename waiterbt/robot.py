@@ -14,7 +14,7 @@ from typing import Any
 
 from waiterbt.errors import Diagnostics, Mark
 from waiterbt.schema import Param, Reader
-from waiterbt.yamlio import MarkedList, MarkedMap, load_file
+from waiterbt.yamlio import MarkedList, MarkedMap, load_checked
 
 #: Bearing of sensor i is 157.5 - 45 i degrees (SPEC section 1).
 DEFAULT_BEARINGS_DEG = tuple(157.5 - 45.0 * i for i in range(8))
@@ -195,12 +195,7 @@ def load_robot(path: str | Path | None) -> RobotProfile:
     """Load a robot profile, or the built-in default when ``path`` is None."""
     if path is None:
         return DEFAULT
-    doc = load_file(path)
-    diags = Diagnostics()
-    profile = parse_robot(doc, str(path), diags)
-    diags.raise_if_errors()
-    assert profile is not None
-    return profile
+    return load_checked(path, parse_robot)
 
 
 def parse_robot(doc: Any, name: str, diags: Diagnostics) -> RobotProfile | None:

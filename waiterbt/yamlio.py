@@ -16,12 +16,15 @@ their keys and of their values, so later validation can point at the exact line 
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from pathlib import Path
-from typing import Any
+from typing import Any, TypeVar
 
 import yaml
 
 from waiterbt.errors import Diagnostics, Mark
+
+T = TypeVar("T")
 
 MAX_BYTES = 1_000_000
 MAX_DEPTH = 64
@@ -134,6 +137,17 @@ def load_file(path: str | Path, max_bytes: int = MAX_BYTES) -> Any:
     diags.raise_if_errors()
     value = load_text(text or "", str(path), diags)
     diags.raise_if_errors()
+    return value
+
+
+def load_checked(path: str | Path, parse: Callable[[Any, str, Diagnostics], T | None]) -> T:
+    """Load ``path`` and check it with ``parse(doc, name, diags)``; raise
+    :class:`InvalidFile` with every problem, or return what ``parse`` made of it."""
+    doc = load_file(path)
+    diags = Diagnostics()
+    value = parse(doc, str(path), diags)
+    diags.raise_if_errors()
+    assert value is not None  # parse returns None only after reporting an error
     return value
 
 

@@ -1,7 +1,7 @@
 """World files: the room, its walls, boxes and tables, the guests, the robot's start and goals.
 
 A world is plain data (:class:`World`, frozen). :func:`load_world` reads one from YAML with
-:func:`waiterbt.yamlio.load_file` and checks it with :class:`waiterbt.schema.Reader`, so every
+:func:`waiterbt.yamlio.load_checked` and checks it with :class:`waiterbt.schema.Reader`, so every
 problem is reported as ``FILE:LINE:COL: error: WHAT``. The schema is documented in
 ``docs/worlds.md``. Coordinates are metres in the world frame (x right along the room's
 width, y up along its height, origin at the room's lower-left corner); angles in degrees.
@@ -24,7 +24,7 @@ from typing import Any
 from waiterbt.errors import Diagnostics, Mark
 from waiterbt.schema import Param, Reader, did_you_mean
 from waiterbt.sim.crowd import CROWD, CrowdSpec, parse_crowd
-from waiterbt.yamlio import MarkedList, MarkedMap, load_file
+from waiterbt.yamlio import MarkedList, MarkedMap, load_checked
 
 Vec = tuple[float, float]
 
@@ -218,11 +218,7 @@ def load_world(path: str | Path, seed: int | None = None) -> World:
     With a ``seed``, a randomised world is sampled into the concrete world of that seed
     (:meth:`World.sample`); without one, it comes back with its ranges unresolved.
     """
-    doc = load_file(path)
-    diags = Diagnostics()
-    world = parse_world(doc, str(path), diags)
-    diags.raise_if_errors()
-    assert world is not None
+    world = load_checked(path, parse_world)
     return world if seed is None else world.sample(seed)
 
 

@@ -1,0 +1,50 @@
+"""Robot profiles: the shipped file equals the built-in default; mistakes get line:column."""
+
+from __future__ import annotations
+
+import pytest
+
+from tests.conftest import MISSIONS, ROOT
+from waiterbt.cli import main
+from waiterbt.errors import InvalidFile
+from waiterbt.robot import DEFAULT, load_robot
+
+BAD = {
+    "unknown key": ("ir:\n  max_rnge: 1\n", "2:3", "unknown parameter 'max_rnge' for section"
+                    " 'ir'; did you mean 'max_range'?"),
+    "wrong unit": ("radius: 3 s\n", "1:9", "'radius' is time (s) but must be length (m)"),
+    "out of range": ("wheels:\n  radius: -0.1\n", "2:11", "'radius' must be > 0 m"),
+    "bearings count": ("ir:\n  bearings: [0, 45]\n", "2:13", "'bearings' must list exactly 8"),
+    "signs": ("wheels:\n  signs: [1, -1, 2]\n", "2:10", "'signs' must each be 1 or -1"),
+    "duplicate ids": ("wheels:\n  ids: [1, 1, 2]\n", "2:8", "three different IDs"),
+    "ranges": ("ir:\n  min_range: 1.5\n  max_range: 1.2\n", "2:14", "below 'max_range'"),
+    "section shape": ("glass: [1, 2]\n", "1:8", "section 'glass' takes a mapping"),
+    "cover": ("ir:\n  cover: [[0], [1]]\n", "2:10", "'cover' must list 8 sensor lists"),
+    "duplicate key": ("radius: 0.2\nradius: 0.3\n", "2:1", "duplicate key 'radius'"),
+}  # fmt: skip
+
+
+def test_shipped_profile_is_the_default():
+    profile = load_robot(ROOT / "robots" / "esther.yaml")
+    assert profile == DEFAULT.__class__(**{**DEFAULT.__dict__, "source": profile.source})
+
+
+@pytest.mark.parametrize("case", BAD, ids=list(BAD))
+def test_bad_profiles_point_at_the_mistake(tmp_path, case):
+    text, where, fragment = BAD[case]
+    path = tmp_path / "robot.yaml"
+    path.write_text(text)
+    with pytest.raises(InvalidFile) as info:
+        load_robot(path)
+    lines = [str(d) for d in info.value.diagnostics]
+    assert any(
+        line.startswith(f"{path}:{where}: error: ") and fragment in line for line in lines
+    ), lines
+
+
+def test_run_with_a_bad_profile_exits_2_with_one_line(tmp_path, capsys):
+    path = tmp_path / "robot.yaml"
+    path.write_text("radius: 3 s\n")
+    assert main(["run", str(MISSIONS / "hallway.yaml"), "--robot", str(path)]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"{path}:1:9: error: 'radius' is time (s) but must be length (m)"]
