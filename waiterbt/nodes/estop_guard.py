@@ -139,10 +139,11 @@ class EstopGuard(Leaf):
         super().__init__(name)
         self.sensors = sensors
         self.margin_m = margin
-        boxes = [(a[0], a[1], b[0], b[1]) for a, b in keep_out]
-        self.keep_out = edge_points(
-            [(min(x0, x1), min(y0, y1), max(x0, x1), max(y0, y1)) for x0, y0, x1, y1 in boxes]
-        )
+        self.zones = [
+            (min(a[0], b[0]), min(a[1], b[1]), max(a[0], b[0]), max(a[1], b[1]))
+            for a, b in keep_out
+        ]
+        self.zone_points = edge_points(self.zones)
         self.range_m = range
         self.mode = mode
         self.stop_kind = stop
@@ -162,12 +163,24 @@ class EstopGuard(Leaf):
             ahead = run.range_ahead(run.sensors_for_heading(vx, vy))
         else:
             ahead = self.corridor.clearance(run.obs.ranges, vx, vy, self.margin_m)
-        if len(self.keep_out) and not math.isnan(ahead):
-            zone = points_clearance(
-                self.keep_out, run.pose(), vx, vy, run.robot.radius_m, self.margin_m
+        if math.isnan(ahead) or ahead < self.range_m:
+            return True
+        if self.zones and self._near_a_zone(run.pose(), run.robot.radius_m):
+            ahead = points_clearance(
+                self.zone_points, run.pose(), vx, vy, run.robot.radius_m, self.margin_m
             )
-            ahead = min(ahead, zone)
-        return math.isnan(ahead) or ahead < self.range_m
+        return ahead < self.range_m
+
+    def _near_a_zone(self, pose: tuple[float, float], radius_m: float) -> bool:
+        """Could a keep-out box be within the e-stop range of the robot's disc?"""
+        x, y = pose
+        reach = radius_m + self.margin_m + self.range_m
+        for x0, y0, x1, y1 in self.zones:
+            dx = max(x0 - x, 0.0, x - x1)
+            dy = max(y0 - y, 0.0, y - y1)
+            if dx * dx + dy * dy < reach * reach:
+                return True
+        return False
 
     def trigger(self) -> None:
         self.run.engine.stop(self.stop_kind)
