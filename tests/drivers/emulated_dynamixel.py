@@ -19,10 +19,10 @@ import contextlib
 import math
 import os
 import select
-import threading
 import time
-import tty
 from dataclasses import dataclass, field
+
+from tests.drivers.pty_device import PtyDevice
 
 PING, READ, WRITE, SYNC_READ, SYNC_WRITE, STATUS = 0x01, 0x02, 0x03, 0x82, 0x83, 0x55
 BROADCAST = 0xFE
@@ -86,8 +86,10 @@ class Servo:
         self.table[address : address + size] = (value & mask).to_bytes(size, "little")
 
 
-class EmulatedDynamixelBus:
+class EmulatedDynamixelBus(PtyDevice):
     """Three (or any) servos on one emulated bus; use as a context manager."""
+
+    thread_name = "emulated-dynamixel"
 
     def __init__(
         self,
@@ -112,38 +114,8 @@ class EmulatedDynamixelBus:
         self.log: list[tuple[int, int, bytes]] = []  # (instruction, id, parameters)
         self.writes: list[tuple[int, int, int]] = []  # (servo, address, value)
         self.watchdog_trips = 0
-        self._lock = threading.Lock()
-        self._stop = threading.Event()
         self._last_packet_s = time.monotonic()
-        self._master, self._slave = os.openpty()
-        tty.setraw(self._slave)
-        os.set_blocking(self._master, False)
-        self.port = os.ttyname(self._slave)
-        self._thread = threading.Thread(target=self._run, name="emulated-dynamixel", daemon=True)
-
-    def __enter__(self) -> EmulatedDynamixelBus:
-        self._thread.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
-
-    def close(self) -> None:
-        self._stop.set()
-        if self._thread.is_alive():
-            self._thread.join(timeout=2.0)
-        for fd in (self._master, self._slave):
-            if fd is not None:
-                with contextlib.suppress(OSError):
-                    os.close(fd)
-        self._master = self._slave = None
-
-    def vanish(self) -> None:
-        """Unplug the bus adapter: the master side closes."""
-        self._stop.set()
-        self._thread.join(timeout=2.0)
-        os.close(self._master)
-        self._master = None
+        super().__init__()
 
     # -- what tests and a simulator read and set --------------------------------------------
     def goal(self, servo: int) -> int:

@@ -18,10 +18,10 @@ import contextlib
 import math
 import os
 import select
-import threading
 import time
-import tty
 from collections.abc import Callable, Sequence
+
+from tests.drivers.pty_device import PtyDevice
 
 RangeSource = Sequence[float] | Callable[[float], Sequence[float]]
 
@@ -58,8 +58,10 @@ def to_mm(ranges_m: Sequence[float], mask: int) -> tuple[list[int], int]:
     return out, mask
 
 
-class EmulatedMultiflex:
+class EmulatedMultiflex(PtyDevice):
     """The device side of a Multiflex; use as a context manager (starts and stops the thread)."""
+
+    thread_name = "emulated-multiflex"
 
     def __init__(
         self,
@@ -84,47 +86,17 @@ class EmulatedMultiflex:
         self.frames_sent = 0
         self.bytes_lost = 0
         self._pending = bytearray()
-        self._lock = threading.Lock()
-        self._stop = threading.Event()
-        self._master, self._slave = os.openpty()
-        tty.setraw(self._slave)
-        os.set_blocking(self._master, False)
-        self.port = os.ttyname(self._slave)
-        self._thread = threading.Thread(target=self._run, name="emulated-multiflex", daemon=True)
+        super().__init__()
         self._t0 = time.monotonic()
-
-    def __enter__(self) -> EmulatedMultiflex:
-        self.start()
-        return self
-
-    def __exit__(self, *exc: object) -> None:
-        self.close()
 
     def start(self) -> None:
         self._t0 = time.monotonic()
-        self._thread.start()
-
-    def close(self) -> None:
-        self._stop.set()
-        if self._thread.is_alive():
-            self._thread.join(timeout=2.0)
-        for fd in (self._master, self._slave):
-            if fd is not None:
-                with contextlib.suppress(OSError):
-                    os.close(fd)
-        self._master = self._slave = None
+        super().start()
 
     def inject(self, data: bytes) -> None:
         """Send ``data`` as it is, before the next frame."""
         with self._lock:
             self._pending.extend(data)
-
-    def vanish(self) -> None:
-        """Unplug the device: the master side closes and the driver's port fails."""
-        self._stop.set()
-        self._thread.join(timeout=2.0)
-        os.close(self._master)
-        self._master = None
 
     def current_ranges(self) -> Sequence[float]:
         source = self.ranges
