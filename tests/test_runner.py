@@ -110,7 +110,8 @@ def test_build_tree_is_fresh_and_context_is_per_run():
     assert isinstance(Run(mission, RunOptions()).ctx, MissionContext)
 
 
-def test_ctrl_c_stops_the_robot_and_keeps_the_trace(tmp_path):
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "kill"])
+def test_interrupt_stops_the_robot_and_keeps_the_trace(tmp_path, sig):
     trace, summary = tmp_path / "t.csv", tmp_path / "s.json"
     proc = subprocess.Popen(
         [sys.executable, "-m", "waiterbt", "run", str(MISSIONS / "hallway.yaml"), "--realtime",
@@ -127,7 +128,7 @@ def test_ctrl_c_stops_the_robot_and_keeps_the_trace(tmp_path):
             rows = trace.read_text().splitlines()[1:]
             moving = any(float(r.split(",")[2]) > 0.02 for r in rows)
     assert moving, "the robot never started moving"
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(sig)
     out, err = proc.communicate(timeout=30)
     assert proc.returncode == 130, err
     assert "Traceback" not in err

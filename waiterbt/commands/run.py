@@ -2,14 +2,15 @@
 
 Exit codes: 0 the run completed (the tree succeeded or the duration ran out), 1 the tree ended
 in FAILURE, 2 a bad mission/world/robot file or option, 3 a driver or hardware fault (the robot
-is commanded to zero first), 130 interrupted by Ctrl-C (the robot is brought to a stop and the
-trace is closed first).
+is commanded to zero first), 130 interrupted by Ctrl-C or a kill (SIGTERM): the robot is
+brought to a stop and the trace and summary are closed first.
 """
 
 from __future__ import annotations
 
 import argparse
 import json
+import signal
 import sys
 import time
 from typing import Any
@@ -52,7 +53,12 @@ def run(args: argparse.Namespace) -> int:
         summary=args.summary,
         progress=None if args.quiet else _Progress(),
     )
-    result = run_mission(mission, options)
+    # a kill (SIGTERM) stops the robot and closes the records exactly like Ctrl-C
+    previous = signal.signal(signal.SIGTERM, _interrupt)
+    try:
+        result = run_mission(mission, options)
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     if not args.quiet:
         print("\r\033[K" if sys.stderr.isatty() else "", end="", file=sys.stderr)
         print(human_summary(result.summary))
@@ -66,6 +72,10 @@ def run(args: argparse.Namespace) -> int:
         if not args.quiet:
             print(f"plot: {args.plot}")
     return result.exit_code
+
+
+def _interrupt(signum: int, frame: Any) -> None:
+    raise KeyboardInterrupt
 
 
 def human_summary(s: dict[str, Any]) -> str:
