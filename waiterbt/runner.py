@@ -60,10 +60,6 @@ class RunResult:
     jitter_s: list[float] = field(default_factory=list)
 
 
-class _Interrupted(Exception):
-    pass
-
-
 class Run:
     """One run of one mission on one driver. Use :func:`run_mission` unless you need the parts."""
 
@@ -97,7 +93,7 @@ class Run:
         self.tree = build_tree(mission)
         self.driver_name = options.driver
         self.driver = driver
-        self.trace = TraceWriter(options.trace, sim=True) if options.trace else None
+        self.trace: TraceWriter | None = None  # opened with the driver: it decides the columns
         self.summary_out = SummaryWriter(options.summary)
         self.ticks = 0
         self.vx = array("d")
@@ -114,9 +110,8 @@ class Run:
         try:
             if self.driver is None:
                 self.driver = open_driver(self.driver_name, self.robot, self.world, self.seed)
-            if self.trace and self.driver.truth() is None:
-                self.trace.close()
-                self.trace = TraceWriter(self.options.trace, sim=False)
+            if self.options.trace:
+                self.trace = TraceWriter(self.options.trace, sim=self.driver.truth() is not None)
             py_trees.trees.setup(self.tree, context=self.ctx)
             exit_code = self._loop()
         except KeyboardInterrupt:
@@ -127,7 +122,6 @@ class Run:
             self.status = "fault"
             if self.driver is not None:
                 self.driver.stop()
-            self._finish()
             raise
         finally:
             if self.status == "running":  # an unexpected error: still stop and keep the data
