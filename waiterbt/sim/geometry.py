@@ -132,6 +132,15 @@ class ClearanceField:
         idx = np.minimum(np.maximum(idx, 0), self._last)
         return self.dist[idx[..., 0], idx[..., 1]]
 
+    def one(self, x: float, y: float) -> float:
+        """:meth:`many` for one point (``x``, ``y``), the same arithmetic."""
+        inv = 1.0 / self.cell_m
+        i = int((x - self.origin[0]) * inv)
+        j = int((y - self.origin[1]) * inv)
+        i = min(max(i, 0), self.shape[0] - 1)
+        j = min(max(j, 0), self.shape[1] - 1)
+        return self.dist[i, j]
+
     def free_cells(self, clearance_m: float) -> np.ndarray:
         """Centres (N, 2) of the cells with at least ``clearance_m`` clearance."""
         i, j = np.nonzero(self.dist >= clearance_m)

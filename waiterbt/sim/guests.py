@@ -44,6 +44,9 @@ _DETOUR_S = 3.0  # and so does one that has only stepped aside for this long
 _WANDER_RANGE_M = 4.0
 _SPEED_SPREAD = (0.6, 1.4)  # a wanderer's speed on each walk, relative to its own
 _MARGIN_M = 0.02  # extra room between two guests stepping at once
+#: up to this many stepping guests, steps are worked out in plain floats (NumPy's per-call
+#: overhead costs more than the arithmetic); both paths give the same results
+FEW = 32
 
 
 class Crowd:
@@ -95,6 +98,11 @@ class Crowd:
         self._rsum[:, :n] = self._r[:, None] + self.radius[None, :]
         self._rsum[:, n] = self._r
         self._gap0 = self._rsum + _MARGIN_M
+        # the same as Python floats, for the few-guest path
+        self._rsum_rows = self._rsum[:, :n].tolist()
+        self._gap0_rows = self._gap0[:, :n].tolist()
+        self._rsum_max = self._rsum[:, :n].max(axis=1).tolist() if n else []
+        self._reach_max = float(self._top.max()) * self.lod_s if m else 0.0
         self._rows = np.arange(m)
         self._fine = self._rows
         self._steps = 0
@@ -106,6 +114,7 @@ class Crowd:
         self._free: dict[float, np.ndarray] = {}
         c, s = np.cos(_TURNS[1:]), np.sin(_TURNS[1:])
         self._rotations = np.stack([np.stack([c, -s], axis=1), np.stack([s, c], axis=1)], axis=1)
+        self._turns_cs = list(zip(c.tolist(), s.tolist()))
         self._clock_s = 0.0
         for k, i in enumerate(self.moving):
             if self.kind[k] == WAYPOINTS:
@@ -144,15 +153,24 @@ class Crowd:
 
     def _period(self, robot_xy: tuple[float, float], robot_r: float) -> None:
         """One ``period_s``: every ``lod_s`` sort and step them all, else only the near."""
-        robot = np.array(robot_xy, dtype=float)
         if self._steps % self._lod_every == 0:
-            rel = self.pos[self.moving] - robot
+            rel = self.pos[self.moving] - np.array(robot_xy, dtype=float)
             far = np.einsum("kj,kj->k", rel, rel) > self.fine_m * self.fine_m
             self._fine = np.flatnonzero(~far)
-            self._step(self._rows, np.where(far, self.lod_s, self.period_s), robot, robot_r)
+            self._step_some(self._rows, np.where(far, self.lod_s, self.period_s), robot_xy, robot_r)
         elif len(self._fine):
-            self._step(self._fine, np.full(len(self._fine), self.period_s), robot, robot_r)
+            dt = np.full(len(self._fine), self.period_s)
+            self._step_some(self._fine, dt, robot_xy, robot_r)
         self._steps += 1
+
+    def _step_some(
+        self, idx: np.ndarray, dt: np.ndarray, robot_xy: tuple[float, float], robot_r: float
+    ) -> None:
+        """Step guests ``idx``: in plain floats when they are few, else in NumPy."""
+        if len(idx) <= FEW:
+            self._step_few(idx.tolist(), dt.tolist(), robot_xy, robot_r)
+        else:
+            self._step(idx, dt, np.array(robot_xy, dtype=float), robot_r)
 
     def _step(self, idx: np.ndarray, dt: np.ndarray, robot: np.ndarray, robot_r: float) -> None:
         """Moving guests ``idx`` (sorted) step, each for its ``dt`` (s)."""
@@ -220,6 +238,114 @@ class Crowd:
             self._arrive(int(k))
             self.blocked_s[k] = 0.0
             self.detour_s[k] = 0.0
+
+    def _step_few(
+        self, idx: list[int], dt: list[float], robot_xy: tuple[float, float], robot_r: float
+    ) -> None:
+        """:meth:`_step` in plain floats, the same arithmetic in the same order, for a few
+        guests. Only the others within reach of a guest's push or step are looked at: the
+        rest have no weight in the push and can never be too near after the step."""
+        moving, wait_s, target = self.moving, self.wait_s, self.target
+        pos = self.pos.tolist()
+        walkers = []
+        for k, dt_k in zip(idx, dt):
+            wait = float(wait_s[k]) - dt_k
+            wait = wait if wait > 0.0 else 0.0
+            wait_s[k] = wait
+            hx, hy = pos[moving[k]]
+            tx, ty = target[k].tolist()
+            gx, gy = tx - hx, ty - hy
+            dist = math.sqrt(gx * gx + gy * gy)
+            if dist < _ARRIVED_M:
+                self._arrive(k)
+                wait = float(wait_s[k])
+                tx, ty = target[k].tolist()
+                gx, gy = tx - hx, ty - hy
+                dist = math.sqrt(gx * gx + gy * gy)
+            if wait == 0.0 and dist >= _ARRIVED_M:
+                walkers.append((k, dt_k, hx, hy, gx, gy, dist))
+        if not walkers:
+            return
+        n = len(pos)
+        pos.append(list(robot_xy))  # the robot last, as in _step
+        reach = [0.0] * (n + 1)
+        top = self._top
+        for k, dt_k, *_ in walkers:
+            reach[moving[k]] = float(top[k]) * dt_k
+        reach_max = max(reach)
+        field, inv_h, personal = self.field, 1.0 / _PERSONAL_M, _PUSH
+        moves = []
+        for k, dt_k, hx, hy, gx, gy, dist in walkers:
+            g = int(moving[k])
+            r = float(self._r[k])
+            step = float(self.speed[k]) * dt_k
+            step = step if step < dist else dist
+            rsum_row, gap0_row, reach_g = self._rsum_rows[k], self._gap0_rows[k], reach[g]
+            rsum_robot = r + robot_r
+            cut = max(
+                max(self._rsum_max[k], rsum_robot) + _PERSONAL_M,
+                self._rsum_max[k] + _MARGIN_M + reach_max + reach_g + step,
+                rsum_robot + self.keep_off_m + step,
+            )
+            cut2 = cut * cut * (1.0 + 1e-9) + 1e-9
+            near = []  # (other, rel x, rel y, d2, room to leave squared)
+            px = py = 0.0
+            for o, (ox, oy) in enumerate(pos):
+                rx, ry = hx - ox, hy - oy
+                d2 = rx * rx + ry * ry
+                if d2 > cut2 or o == g:
+                    continue
+                d = math.sqrt(d2)
+                if o < n:
+                    rsum = rsum_row[o]
+                    gap = gap0_row[o] + reach[o] + reach_g
+                else:
+                    rsum = rsum_robot
+                    gap = rsum_robot + self.keep_off_m
+                w = 1.0 - (d - rsum) * inv_h
+                w = 0.0 if w < 0.0 else (1.0 if w > 1.0 else w)
+                w = w / (d if d > 1e-9 else 1e-9)
+                px += w * rx
+                py += w * ry
+                near.append((ox, oy, d2, gap * gap))
+            hdx = gx / dist + personal * px
+            hdy = gy / dist + personal * py
+            norm = math.sqrt(hdx * hdx + hdy * hdy)
+            f = step / (norm if norm > 1e-12 else 1e-12)
+            moves.append((k, g, dt_k, hx, hy, hdx * f, hdy * f, near, r + field.error_m))
+        allowed = self._allowed_one
+        for k, g, dt_k, hx, hy, mx, my, near, r_field in moves:
+            x, y = hx + mx, hy + my
+            ok = allowed(x, y, near, r_field)
+            if not ok:
+                for c, s in self._turns_cs:
+                    x, y = hx + (c * mx + -s * my), hy + (s * mx + c * my)
+                    if allowed(x, y, near, r_field):
+                        break
+                else:
+                    self.blocked_s[k] += dt_k
+                    continue
+                self.detour_s[k] += dt_k
+            else:
+                self.detour_s[k] = 0.0
+            self.pos[g] = (x, y)
+            self.blocked_s[k] = 0.0
+        for k, *_ in walkers:
+            if self.blocked_s[k] > _GIVE_UP_S or self.detour_s[k] > _DETOUR_S:
+                self._arrive(k)
+                self.blocked_s[k] = 0.0
+                self.detour_s[k] = 0.0
+
+    def _allowed_one(self, x: float, y: float, near: list, r_field: float) -> bool:
+        """:meth:`_allowed` for one option (``x``, ``y``) against the others ``near``."""
+        if not self.field.one(x, y) > r_field:
+            return False
+        for ox, oy, d2, gap2 in near:
+            rx, ry = x - ox, y - oy
+            new = rx * rx + ry * ry
+            if new < gap2 and new <= d2:
+                return False
+        return True
 
     def _arrive(self, k: int) -> None:
         if self.kind[k] == WAYPOINTS:
