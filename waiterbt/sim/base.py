@@ -44,6 +44,7 @@ class OmniBase:
         self.x = np.zeros((4, 2))  # rows p, v, eta, eta'; columns: axes x, y
         self.x[0] = start
         self.u = np.zeros(2)  # saturated commanded body velocity, m/s
+        self._command = (0.0, 0.0, 1.0, 1.0)  # the last command (m/s) and its signs
         self.rise_m = 0.0
         w, z, k = glass.omega1, glass.damping, glass.gain
         if lag_s > 0:
@@ -70,11 +71,13 @@ class OmniBase:
 
     @property
     def position(self) -> tuple[float, float]:
-        return (float(self.x[0, 0]), float(self.x[0, 1]))
+        x, y = self.x[0].tolist()
+        return (x, y)
 
     @property
     def velocity(self) -> tuple[float, float]:
-        return (float(self.x[1, 0]), float(self.x[1, 1]))
+        vx, vy = self.x[1].tolist()
+        return (vx, vy)
 
     @property
     def max_speed_m_s(self) -> float:
@@ -92,6 +95,10 @@ class OmniBase:
     def command(self, vx: float, vy: float) -> None:
         """Set the commanded body velocity (m/s), scaled down if a wheel would exceed its
         limit. With no motor lag the velocity changes at once, kicking the liquid."""
+        command = (vx, vy, math.copysign(1.0, vx), math.copysign(1.0, vy))  # -0.0 is new
+        if self.lag_s > 0 and command == self._command:
+            return  # most ticks repeat the command: u stays as it is
+        self._command = command
         # saturate() in plain floats: one command per tick, three wheels
         peak = max(abs(a * vx + b * vy) for a, b in self._wheel_rows)
         factor = self.wheel_limit / peak if peak > self.wheel_limit else 1.0
