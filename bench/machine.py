@@ -23,3 +23,15 @@ def machine_line() -> str:
         f"machine: {platform.platform()}, {cpu_model()}, {os.cpu_count()} cores, "
         f"Python {platform.python_version()}"
     )
+
+
+def print_profile(fn, *args, top: int = 15) -> None:  # noqa: ANN001 - any callable
+    """Run ``fn(*args)`` under cProfile and print the ``top`` items by own time."""
+    import cProfile
+    import pstats
+
+    profiler = cProfile.Profile()
+    profiler.enable()
+    fn(*args)
+    profiler.disable()
+    pstats.Stats(profiler).sort_stats("tottime").print_stats(top)

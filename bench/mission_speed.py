@@ -10,14 +10,12 @@ top cProfile items (by own time) of a second run, to show where the time goes.
 from __future__ import annotations
 
 import argparse
-import cProfile
-import pstats
 import sys
 import time
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
-from machine import machine_line  # noqa: E402
+from machine import machine_line, print_profile  # noqa: E402
 
 from waiterbt.mission import load_mission  # noqa: E402
 from waiterbt.runner import RunOptions, run_mission  # noqa: E402
@@ -45,11 +43,7 @@ def main(argv: list[str] | None = None) -> int:
         f"{1e6 * wall / summary['ticks']:.0f} us per tick"
     )
     if args.profile:
-        profiler = cProfile.Profile()
-        profiler.enable()
-        run(args.seconds)
-        profiler.disable()
-        pstats.Stats(profiler).sort_stats("tottime").print_stats(15)
+        print_profile(run, args.seconds, top=15)
     return 0
 
 

@@ -12,18 +12,17 @@ Prints the machine and the figure, and writes the figure (a bare number) to ``--
 from __future__ import annotations
 
 import argparse
-import cProfile
 import math
-import os
-import platform
-import pstats
 import sys
 import time
 from pathlib import Path
 
-from waiterbt.drivers.sim import SimDriver
-from waiterbt.robot import COVER_SENSORS, DEFAULT, DIRECTIONS
-from waiterbt.sim.world import load_world
+sys.path.insert(0, str(Path(__file__).resolve().parent))
+from machine import machine_line, print_profile  # noqa: E402
+
+from waiterbt.drivers.sim import SimDriver  # noqa: E402
+from waiterbt.robot import COVER_SENSORS, DEFAULT, DIRECTIONS  # noqa: E402
+from waiterbt.sim.world import load_world  # noqa: E402
 
 ROOT = Path(__file__).resolve().parent.parent
 TICK_S = 0.05
@@ -73,17 +72,10 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", type=Path, default=ROOT / "bench" / "sim_speed.txt")
     args = parser.parse_args(argv)
     if args.profile:
-        profiler = cProfile.Profile()
-        profiler.enable()
-        run(args.seconds)
-        profiler.disable()
-        pstats.Stats(profiler).sort_stats("tottime").print_stats(18)
+        print_profile(run, args.seconds, top=18)
     wall, summary = run(args.seconds)
     factor = args.seconds / wall
-    print(
-        f"machine: {platform.platform()}, {platform.processor() or platform.machine()}, "
-        f"{os.cpu_count()} cpus, Python {platform.python_version()}"
-    )
+    print(machine_line())
     print(f"run: {summary}")
     print(
         f"simulated {args.seconds:g} s in {wall:.3f} s wall: {factor:.0f}x real time, "

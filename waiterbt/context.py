@@ -18,9 +18,9 @@ from typing import Any
 
 import py_trees
 
-from waiterbt.drivers.base import Observation
+from waiterbt.drivers.base import Observation, combine_ranges
 from waiterbt.motion import MotionEngine, MotionState
-from waiterbt.robot import DIRECTIONS, REPORT_SENSORS, RobotProfile
+from waiterbt.robot import DIRECTIONS, REPORT_SENSORS, RobotProfile, sensors_near
 from waiterbt.tree_context import ManualClock, release_namespace
 
 _RUN_IDS = itertools.count(1)  # only hands out unique namespace names
@@ -81,33 +81,22 @@ class MissionContext:
 
     def sensors_for_heading(self, vx: float, vy: float) -> tuple[int, ...]:
         """The two sensors whose bearings are nearest the heading of (vx, vy)."""
-        heading = math.degrees(math.atan2(vy, vx))
+        heading = math.atan2(vy, vx)
         pair = self._nearest.get(heading)
         if pair is None:
             # a run keeps a few headings (8 directions, ramps along each): remember them
             if len(self._nearest) > 256:
                 self._nearest.clear()
-            bearings = self.robot.ir.bearings_deg
-            order = sorted(range(len(bearings)), key=lambda i: _angle_gap(bearings[i], heading))
-            pair = self._nearest[heading] = tuple(order[:2])
+            pair = self._nearest[heading] = sensors_near(self.robot.ir.bearings_deg, vx, vy)
         return pair
 
     def range_ahead(self, sensors: Sequence[int], report_mean: bool = False) -> float:
-        """The range seen by ``sensors`` now (m): their minimum, or the mean (report style).
-
-        ``+inf`` is nothing seen; ``-inf`` (too close to measure) counts as 0 m; NaN readings
-        are "no data" and are skipped; if every sensor has no data the result is NaN, which
-        callers must never treat as free.
-        """
+        """The range seen by ``sensors`` now (m): their minimum, or the mean (report style);
+        NaN when there is no data (:func:`~waiterbt.drivers.base.combine_ranges`)."""
         if self.obs is None:
             return math.nan
-        values = [_usable(self.obs.ranges[i]) for i in sensors]
-        values = [v for v in values if not math.isnan(v)]
-        if not values:
-            return math.nan
-        if report_mean:
-            return sum(values) / len(values)
-        return min(values)
+        ranges = self.obs.ranges
+        return combine_ranges([ranges[i] for i in sensors], mean=report_mean)
 
     def range_for_direction(self, n: int, report: bool = False) -> float:
         sensors = self.sensors_for_direction(n, report)
@@ -124,13 +113,3 @@ class MissionContext:
     def moving(self, eps: float = 1e-6) -> bool:
         vx, vy = self.motion.velocity
         return math.hypot(vx, vy) > eps
-
-
-def _usable(r: float) -> float:
-    if r == -math.inf:
-        return 0.0
-    return r
-
-
-def _angle_gap(a_deg: float, b_deg: float) -> float:
-    return abs((a_deg - b_deg + 180.0) % 360.0 - 180.0)

@@ -4,7 +4,6 @@
   problem found as a :class:`Diagnostic` with file, line and column.
 - :class:`UsageError` -- the command line is wrong (exit 2).
 - :class:`DriverError` -- a device or port failed (exit 3); it names the device and the port.
-- :class:`MissionFailed` -- the mission's tree ended in FAILURE (exit 1).
 """
 
 from __future__ import annotations
@@ -73,12 +72,6 @@ class DriverError(WaiterbtError):
         self.message = message
         where = f"{device} on {port}" if port else device
         super().__init__(f"{where}: {message}")
-
-
-class MissionFailed(WaiterbtError):
-    """The mission's tree ended in FAILURE."""
-
-    exit_code = 1
 
 
 @dataclass

@@ -12,8 +12,9 @@ import math
 from pathlib import Path
 from typing import Any
 
+from waiterbt.drivers.base import combine_ranges
 from waiterbt.errors import UsageError
-from waiterbt.robot import COVER_SENSORS, DEFAULT_BEARINGS_DEG
+from waiterbt.robot import COVER_SENSORS, DEFAULT_BEARINGS_DEG, sensors_near
 from waiterbt.trace import Trace, read_trace
 
 INF_DRAWN_AT_M = 1.5  # the report replaced "nothing seen" by 1.5 m in its plots
@@ -26,16 +27,10 @@ def active_range(trace: Trace, i: int) -> float:
     if direction and direction.isdigit() and int(direction) in COVER_SENSORS:
         sensors = COVER_SENSORS[int(direction)]
     elif math.hypot(vx, vy) > 1e-9:
-        heading = math.degrees(math.atan2(vy, vx))
-        gaps = [abs((b - heading + 180) % 360 - 180) for b in DEFAULT_BEARINGS_DEG]
-        sensors = tuple(sorted(range(8), key=gaps.__getitem__)[:2])
+        sensors = sensors_near(DEFAULT_BEARINGS_DEG, vx, vy)
     else:
         return math.nan
-    values = [trace[f"range_{s}"][i] for s in sensors]
-    values = [0.0 if v == -math.inf else v for v in values if not math.isnan(v)]
-    if not values:
-        return math.nan
-    best = min(values)
+    best = combine_ranges([trace[f"range_{s}"][i] for s in sensors])
     return INF_DRAWN_AT_M if math.isinf(best) else best
 
 

@@ -8,7 +8,8 @@ keys; everything else keeps its default. Errors are reported with file:line:colu
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields, replace
+from collections.abc import Sequence
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
@@ -328,10 +329,12 @@ def _cover(reader: Reader, raw: Any, mark: Mark) -> dict[int, tuple[int, ...]]:
     return out
 
 
-def with_glass(profile: RobotProfile, **changes: float) -> RobotProfile:
-    """A copy of ``profile`` with some glass fields changed (``radius_m=0.04``)."""
-    return replace(profile, glass=replace(profile.glass, **changes))
+def sensors_near(bearings_deg: Sequence[float], vx: float, vy: float) -> tuple[int, int]:
+    """The two sensors whose bearings are nearest the heading of (vx, vy)."""
+    heading = math.degrees(math.atan2(vy, vx))
 
+    def gap(i: int) -> float:
+        return abs((bearings_deg[i] - heading + 180.0) % 360.0 - 180.0)
 
-def field_names(cls: type) -> list[str]:
-    return [f.name for f in fields(cls)]
+    first, second = sorted(range(len(bearings_deg)), key=gap)[:2]
+    return first, second

@@ -9,7 +9,6 @@ brought to a stop and the trace and summary are closed first.
 from __future__ import annotations
 
 import argparse
-import json
 import signal
 import sys
 import time
@@ -124,7 +123,3 @@ class _Progress:
             print("\r\033[K" + text, end="", file=sys.stderr, flush=True)
         else:
             print(text, file=sys.stderr, flush=True)
-
-
-def dump(summary: dict[str, Any]) -> str:
-    return json.dumps(summary, indent=2)

@@ -14,6 +14,7 @@ import contextlib
 import importlib
 import math
 from abc import ABC, abstractmethod
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any
 
@@ -121,12 +122,14 @@ def open_driver(name: str, robot: RobotProfile, world: Any, seed: int) -> Driver
     return driver_class(name).open(robot=robot, world=world, seed=seed)
 
 
-def classify(range_m: float) -> str:
-    """'free', 'near' (too close to measure), 'none' (no data) or 'value'. NaN is never free."""
-    if math.isnan(range_m):
-        return "none"
-    if range_m == math.inf:
-        return "free"
-    if range_m == -math.inf:
-        return "near"
-    return "value"
+def combine_ranges(readings: Sequence[float], mean: bool = False) -> float:
+    """One range (m) from several sensors' readings: their minimum (or mean, report style).
+
+    ``+inf`` is nothing seen; ``-inf`` (too close to measure) counts as 0 m; NaN readings are
+    "no data" and are skipped; if every reading is NaN the result is NaN, which callers must
+    never treat as free.
+    """
+    values = [0.0 if r == -math.inf else r for r in readings if r == r]
+    if not values:
+        return math.nan
+    return sum(values) / len(values) if mean else min(values)
