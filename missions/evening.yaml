@@ -26,4 +26,6 @@ tree:
         - sequence:
             - seek_guest: {dock_range: 0.8}
             - dock
-            - serve: {seconds: 8}
+            - force_success:       # no serve when nobody is in front after all, or the
+                child:               # tray is empty (the bar was out of reach): roam on
+                  sequence: [invert: {child: tray_empty}, guest_ahead, serve: {seconds: 8}]

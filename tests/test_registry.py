@@ -8,6 +8,7 @@ from waiterbt.plugins import default_registry
 REQUIRED_LEAVES = {
     "random_direction", "accelerate", "cruise", "dock", "decelerate",
     "serve", "move", "estop_guard", "wait", "navigate", "tray_empty", "restock", "seek_guest",
+    "guest_ahead",
 }  # fmt: skip
 
 
@@ -18,7 +19,7 @@ def test_every_needed_node_type_is_registered():
         "sequence", "reactive_sequence", "selector", "memory_selector", "parallel"
     }  # fmt: skip
     assert {t.name for t in registry.of_kind("decorator")} == {
-        "repeat", "retry", "timeout", "invert", "guard"
+        "repeat", "retry", "timeout", "invert", "force_success", "guard"
     }  # fmt: skip
 
 

@@ -75,6 +75,10 @@ def _invert(name: str, child):
     return py_trees.decorators.Inverter(name=name, child=child)
 
 
+def _force_success(name: str, child):
+    return py_trees.decorators.FailureIsSuccess(name=name, child=child)
+
+
 def _check_guard(params: dict[str, Any], marks: ParamMarks, diags: Diagnostics) -> None:
     if not _KEY.match(params["key"]):
         diags.error(
@@ -211,6 +215,16 @@ CONTROL: tuple[NodeType, ...] = (
         "SUCCESS when the child fails, FAILURE when it succeeds, RUNNING while it runs"
         " (py_trees Inverter).",
         _invert,
+    ),
+    NodeType(
+        "force_success",
+        "decorator",
+        (),
+        "turn the child's FAILURE into SUCCESS (an optional step)",
+        "SUCCESS when the child succeeds or fails, RUNNING while it runs: a step that may"
+        " not happen, such as a serve with nobody in front (py_trees FailureIsSuccess,"
+        " BT.CPP ForceSuccess).",
+        _force_success,
     ),
     NodeType(
         "guard",

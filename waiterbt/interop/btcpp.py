@@ -61,6 +61,7 @@ CONTROL = {
         Mapping("repeat", "Repeat", "Decorator", True),
         Mapping("retry", "RetryUntilSuccessful", "Decorator", True),
         Mapping("invert", "Inverter", "Decorator", True),
+        Mapping("force_success", "ForceSuccess", "Decorator", True),
         Mapping("timeout", "MissionTimeout", "Decorator", False),
         Mapping("guard", "BlackboardGuard", "Decorator", False),
     )
@@ -76,7 +77,6 @@ OTHER_BUILTINS = (
     "AsyncSequence",
     "Delay",
     "ForceFailure",
-    "ForceSuccess",
     "IfThenElse",
     "KeepRunningUntilFailure",
     "LoopDouble",

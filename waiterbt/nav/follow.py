@@ -240,7 +240,9 @@ class PathFollower:
             vx, vy = motion.velocity
             ax, ay = motion.acceleration
             v = vx * hx + vy * hy
-            if self.phase == "cruise" and engine.reached and rem > REAIM_MIN_M:
+            if self.phase == "cruise" and engine.reached and math.hypot(vx, vy) < 1e-9:
+                self._aim(engine, belief, top)  # stopped by someone else: set off again
+            elif self.phase == "cruise" and engine.reached and rem > REAIM_MIN_M:
                 self._reaim(engine, belief, corner, top)
             if self.phase == "cruise":
                 need = self.braking.distance(v, ax * hx + ay * hy, nxt.speed, self.limits)

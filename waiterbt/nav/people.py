@@ -17,6 +17,7 @@ from shapely.geometry import LineString, Point, Polygon
 from shapely.ops import unary_union
 
 from waiterbt.nav.places import NavMap
+from waiterbt.nav.planner import PathPlanner
 from waiterbt.robot.corridor import Corridor
 from waiterbt.sim.world import Box, Table, Vec
 
@@ -44,6 +45,31 @@ def map_outlines(nav_map: NavMap) -> shapely.Geometry:
     return outlines
 
 
+def unexplained_mask(
+    outlines: shapely.Geometry,
+    here: Vec,
+    ranges: Sequence[float],
+    bearings_rad: np.ndarray,
+    radius_m: float,
+    explained_m: float,
+) -> np.ndarray:
+    """Which sensors of one IR frame see an echo the map does not explain (a bool per sensor).
+
+    The echo of sensor ``i`` is ``here + (radius_m + ranges[i])`` along its bearing (map
+    frame); it is unexplained when it lies farther than ``explained_m`` from every outline.
+    Readings that are not finite (nothing seen, too close, dropped) are never unexplained."""
+    r = np.asarray(ranges, dtype=float)
+    out = np.zeros(len(r), dtype=bool)
+    ok = np.isfinite(r)
+    if not ok.any():
+        return out
+    reach = radius_m + r[ok]
+    b = bearings_rad[ok]
+    pts = np.column_stack([here[0] + reach * np.cos(b), here[1] + reach * np.sin(b)])
+    out[ok] = shapely.distance(outlines, shapely.points(pts)) > explained_m
+    return out
+
+
 def unexplained_echoes(
     outlines: shapely.Geometry,
     here: Vec,
@@ -53,16 +79,41 @@ def unexplained_echoes(
     explained_m: float,
 ) -> list[Vec]:
     """The echoes of one IR frame (``ranges``, from ``here`` in the map frame) that lie
-    farther than ``explained_m`` from every outline of the map."""
-    r = np.asarray(ranges, dtype=float)
-    ok = np.isfinite(r)
-    if not ok.any():
+    farther than ``explained_m`` from every outline of the map (:func:`unexplained_mask`)."""
+    mask = unexplained_mask(outlines, here, ranges, bearings_rad, radius_m, explained_m)
+    if not mask.any():
         return []
-    reach = radius_m + r[ok]
-    b = bearings_rad[ok]
+    reach = radius_m + np.asarray(ranges, dtype=float)[mask]
+    b = bearings_rad[mask]
     pts = np.column_stack([here[0] + reach * np.cos(b), here[1] + reach * np.sin(b)])
-    far = shapely.distance(outlines, shapely.points(pts)) > explained_m
-    return [(float(x), float(y)) for x, y in pts[far]]
+    return [(float(x), float(y)) for x, y in pts]
+
+
+def guest_in_front(
+    mask: np.ndarray,
+    ranges: Sequence[float],
+    bearings_rad: np.ndarray,
+    heading: Vec | None,
+    reach_m: float,
+    angle_rad: float,
+) -> int | None:
+    """The nearest sensor whose unexplained echo (``mask``) is within ``reach_m`` of the
+    robot's rim and whose bearing is within ``angle_rad`` of ``heading`` (any bearing when
+    ``heading`` is None: the robot has not moved); None if there is none."""
+    best, best_r = None, reach_m
+    hx, hy = heading if heading is not None else (0.0, 0.0)
+    norm = math.hypot(hx, hy)
+    cos_min = math.cos(angle_rad)
+    for i in (int(k) for k in np.flatnonzero(mask)):
+        r = float(ranges[i])
+        if r > best_r:
+            continue
+        if norm > 0:
+            a = float(bearings_rad[i])
+            if (math.cos(a) * hx + math.sin(a) * hy) / norm < cos_min:
+                continue
+        best, best_r = i, r
+    return best
 
 
 def first_leg_clear(
@@ -81,3 +132,24 @@ def first_leg_clear(
         return True
     free = corridor.clearance(ranges, ux, uy)
     return free >= need_m  # False for NaN too
+
+
+def escape_path(
+    corridor: Corridor, planner: PathPlanner, ranges: Sequence[float], here: Vec
+) -> list[Vec] | None:
+    """Hemmed in (no path starts clear): a short step (up to 0.3 m) in the clearest of 16
+    directions whose corridor is clear for more than ``CLEAR_START_M`` and whose end the map
+    leaves free; None if there is no such direction (wait, and look again)."""
+    best, best_free = None, CLEAR_START_M
+    for k in range(16):
+        a = 2 * math.pi * k / 16
+        free = corridor.clearance(ranges, math.cos(a), math.sin(a))
+        if free == free and free > best_free:  # NaN: unknown, never chosen
+            step = min(0.3, free - CLEAR_START_M + 0.1)
+            end = (here[0] + step * math.cos(a), here[1] + step * math.sin(a))
+            if planner.sees(here, end) or not planner.is_free(here):
+                best, best_free = (a, step), free
+    if best is None:
+        return None
+    a, step = best
+    return [here, (here[0] + step * math.cos(a), here[1] + step * math.sin(a))]

@@ -8,6 +8,7 @@ from waiterbt.nodes.accelerate import Accelerate
 from waiterbt.nodes.cruise import Cruise
 from waiterbt.nodes.dock import Decelerate, Dock
 from waiterbt.nodes.estop_guard import EstopGuard
+from waiterbt.nodes.guest_ahead import GuestAhead
 from waiterbt.nodes.move import Move
 from waiterbt.nodes.navigate import Navigate
 from waiterbt.nodes.random_direction import RandomDirection
@@ -31,6 +32,7 @@ LEAVES: tuple[type, ...] = (
     TrayEmpty,
     Restock,
     SeekGuest,
+    GuestAhead,
 )
 
 __all__ = ["LEAVES"]

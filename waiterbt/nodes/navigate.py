@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -25,6 +26,11 @@ SIDES = ("nearest", "north", "south", "east", "west")
 EXPLAINED_M = 0.3
 #: a named place is tried from this many of its free spots, nearest first
 TRIES = 6
+#: while no free path starts clear (people in the way), plan again this often (s)
+REPLAN_S = 1.0
+#: on arrival at a named place, an IR-measured error along the way to it larger than this
+#: is closed by a short move (m; docs/navigation.md#arriving-by-the-ir)
+CLOSE_MIN_M = 0.02
 
 
 class Navigate(MotionLeaf):
@@ -40,9 +46,10 @@ class Navigate(MotionLeaf):
     final stop on the goal.
 
     RUNNING while on the way (and while an ``estop_guard`` in resume mode holds the robot;
-    when the hold is released the path is planned again from where the robot is). SUCCESS at
-    rest on the goal. FAILURE when no free path exists from where the robot is, or when it
-    has been held (blocked) for ``blocked_timeout`` seconds without a way on.
+    when the hold is released the path is planned again from where the robot is), and while
+    no free path starts clear -- people stand in the way: it waits at rest and plans again
+    every second, round the people it sees then. SUCCESS at rest on the goal. FAILURE when
+    it has been held, or found no free path, for ``blocked_timeout`` seconds.
     """
 
     TYPE = "navigate"
@@ -114,8 +121,11 @@ class Navigate(MotionLeaf):
         self.outlines: Any = None
         self.turns: dict = {}  # corner speeds, kept between paths
         self.follower: PathFollower | None = None
-        self.failed = ""
         self.held_since: float | None = None
+        self.no_path_since: float | None = None  # waiting for a way on since (mission s)
+        self.planned_at = 0.0
+        self.closing = False  # the last, IR-measured short move to a named place
+        self.aside = False  # following a step aside (hemmed in), not a path to the place
 
     def _planner(self) -> PathPlanner:
         """The map's planner; one that also keeps off the people seen now, if any."""
@@ -144,10 +154,18 @@ class Navigate(MotionLeaf):
         extra = [(p, PERSON_RADIUS_M) for p in people]
         return PathPlanner(nav_map.world, self.planner.inflate_m, extra)
 
+    def planner_static(self) -> PathPlanner:
+        """The map's own planner (without the people seen now)."""
+        if self.planner is None:
+            self._planner()
+        assert self.planner is not None
+        return self.planner
+
     def initialise(self) -> None:
-        self.failed = ""
         self.held_since = None
+        self.no_path_since = None
         self.follower = None
+        self.closing = False
         super().initialise()
 
     def command(self) -> None:
@@ -171,12 +189,24 @@ class Navigate(MotionLeaf):
                 path = None  # it would start straight at someone the IR sees close by
             if path is not None:
                 break
+        self.planned_at = run.clock.now()
+        self.aside = False
         if path is None:
-            self.failed = "no free path"
-            run.emit(f"navigate: no free path to {self._label()}")
-            run.engine.stop("smooth")
-            return
-        run.emit(f"navigate: {len(path) - 1} legs to {self._label()}")
+            if self.no_path_since is None:
+                self.no_path_since = self.planned_at
+                run.emit(f"navigate: no free path to {self._label()} now")
+            from waiterbt.nav.people import escape_path
+
+            path = escape_path(self.corridor, self.planner_static(), ranges, here)
+            if path is None:
+                self.follower = None
+                run.engine.stop("smooth")
+                return
+            self.aside = True  # hemmed in: step aside, then plan again
+            run.emit("navigate: stepping aside")
+        else:
+            self.no_path_since = None
+            run.emit(f"navigate: {len(path) - 1} legs to {self._label()}")
         glass = Glass.from_config(run.robot.glass)
         odom = [nav_map.to_odometry(p) for p in path]
         self.follower = PathFollower(
@@ -205,15 +235,79 @@ class Navigate(MotionLeaf):
         return super().update()
 
     def progress(self) -> Status:
-        if self.failed:
-            return Status.FAILURE
-        assert self.follower is not None
         run = self.run
+        now = run.clock.now()
+        since = self.no_path_since
+        waiting = self.follower is None or self.aside
+        if since is not None and waiting and now - since >= self.blocked_timeout_s - 1e-9:
+            run.emit(f"navigate: no free path for {self.blocked_timeout_s:g} s")
+            self.feedback_message = "no free path"
+            return Status.FAILURE
+        if self.follower is None:  # no free path yet: wait, plan again every REPLAN_S
+            if now - self.planned_at >= REPLAN_S - 1e-9:
+                self.command()
+            return Status.RUNNING
+        if self.closing:
+            return self.settled()
         if self.follower.step(run.engine, run.pose(), run.motion):
-            return Status.SUCCESS
+            if self.aside:  # stepped aside: plan again from here
+                self.command()
+                return Status.RUNNING
+            return Status.SUCCESS if not self._close_by_ir() else Status.RUNNING
         return Status.RUNNING
+
+    def _close_by_ir(self) -> bool:
+        """At rest by the belief at a named place the IR can see: measure the gap to it with
+        the two sensors facing it and start a short move that makes it ``gap`` (the odometry
+        has drifted; ``docs/navigation.md#arriving-by-the-ir``). False when there is nothing
+        to close: the place is black or a point, unseen (beyond the IR's range), or already
+        within ``CLOSE_MIN_M`` of ``gap``."""
+        run = self.run
+        place = self.nav_map.place(self.to) if isinstance(self.to, str) else None
+        if place is None or getattr(place, "black", False) or run.obs is None:
+            return False
+        here = self.nav_map.to_map(run.pose())
+        px, py = _nearest_on(place, here)
+        dx, dy = px - here[0], py - here[1]
+        d = math.hypot(dx, dy)
+        if d < 1e-9:
+            return False
+        u = (dx / d, dy / d)
+        # each facing sensor's range, as the gap along u (its bearing is off u by a little)
+        seen = []
+        for i in run.sensors_for_heading(*u):
+            r = run.obs.ranges[i]
+            a = math.radians(run.robot.ir.bearings_deg[i])
+            cos = math.cos(a) * u[0] + math.sin(a) * u[1]
+            if math.isfinite(r) and r > 0 and cos > 0:
+                seen.append(r * cos)
+        if not seen:
+            return False
+        off = min(seen) - self.gap_m
+        if abs(off) <= CLOSE_MIN_M:
+            return False
+        x, y = run.motion.position
+        run.engine.move_to(x + off * u[0], y + off * u[1])
+        run.emit(f"navigate: the IR puts {self._label()} {off * 100:+.0f} cm off; closing")
+        self.closing = True
+        return True
 
     def _label(self) -> str:
         if isinstance(self.to, str):
             return self.to
         return f"({self.to[0]:g} {self.to[1]:g})"  # no comma: trace events are CSV fields
+
+
+def _nearest_on(place: Any, p: tuple[float, float]) -> tuple[float, float]:
+    """The point of a box's or table's outline nearest ``p`` (map frame)."""
+    from shapely.geometry import Point, Polygon
+    from shapely.ops import nearest_points
+
+    from waiterbt.sim.world import Table
+
+    if isinstance(place, Table):
+        outline = Point(place.center).buffer(place.radius, 64).exterior
+    else:
+        outline = Polygon(place.corners()).exterior
+    q = nearest_points(outline, Point(p))[0]
+    return (float(q.x), float(q.y))

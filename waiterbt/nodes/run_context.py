@@ -45,6 +45,8 @@ class MissionContext:
     motion: MotionState = field(
         default_factory=lambda: MotionState((0.0, 0.0), (0.0, 0.0), (0.0, 0.0))
     )
+    #: the direction of the last motion commanded (not normalised; None: not moved yet)
+    heading: tuple[float, float] | None = None
     estops: int = 0
     docks: int = 0
     #: set by an estop_guard in resume mode while it holds the robot; motion nodes wait

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -21,25 +20,42 @@ if TYPE_CHECKING:
 
 #: a guest someone else stands in front of is left alone this long (s)
 BLOCKED_S = 30.0
-#: tries at drawing a free roaming point before giving up for this tick
-_DRAWS = 40
+#: hemmed in (no roaming path starts clear): look for a way again this often (s)
+REPLAN_S = 1.0
+#: the roaming grid's cell size (m): the room is covered cell by cell (docs/navigation.md)
+CELL_M = 1.0
+#: a roaming target costs this many seconds of "not seen for" per metre away
+SECONDS_PER_M = 20.0
+#: roaming targets tried (best first) before stepping aside for this tick
+_TRIES = 12
+#: a guest nearer than this (m, rim to echo) is stepped back from before the approach, so
+#: the robot comes in towards them (an offer is made in front: docs/serving.md)
+BACK_OFF_GAP_M = 0.4
+#: ... to this gap
+BACK_OFF_TO_M = 0.5
+#: the approach counts once the robot moves towards the guest at least this fast (m/s)
+APPROACH_MPS = 0.03
 
 
 class SeekGuest(MotionLeaf):
-    """Find a guest: head for the nearest IR echo the map does not explain.
+    """Find a guest: cover the room and head for the IR echoes the map does not explain.
 
     Reads: the IR ranges, the odometry (belief) and the map. Every reading is turned into an
     echo point in the map frame; an echo farther than ``explained`` from every wall and
     object outline of the map is unexplained -- a person. Echoes within ``served_radius`` of
     a place this node found a guest at less than ``revisit`` seconds ago are ignored (that
     guest has had its offer). Commands: while nothing is unexplained, a collision-free path
-    (as ``navigate``) to a random free point of the map at least 2 m away, drawn from the
-    run's random generator; once an echo is unexplained, a velocity straight at it at
-    ``speed`` (re-aimed when it moves by more than 10 degrees).
+    (as ``navigate``) to the part of the room it has seen least recently -- the map is cut
+    into 1 m cells, a cell counts as seen while it is within the IR's reach, and the next
+    target is the free cell whose time unseen, less 20 s per metre away, is largest -- so
+    the whole room is looked at in turn. Once an echo is unexplained, a velocity straight
+    at it at the mission's speed (re-aimed when it moves by more than 10 degrees); a guest
+    already nearer than 0.4 m is first stepped back from (to 0.5 m, if the way back is
+    clear), so that the robot comes in towards them.
 
     RUNNING while roaming or closing in; SUCCESS when the unexplained echo it heads for is
-    within ``dock_range`` (a ``dock`` and ``serve`` come next); FAILURE when the robot has no
-    map.
+    within ``dock_range`` and the robot is moving towards it (a ``dock``, ``guest_ahead``
+    and ``serve`` come next); FAILURE when the robot has no map.
     """
 
     TYPE = "seek_guest"
@@ -87,6 +103,10 @@ class SeekGuest(MotionLeaf):
         self.aim: tuple[float, float] | None = None
         self._frame: tuple[float, ...] | None = None
         self._bearings = np.zeros(0)
+        self.backing = False  # stepping back from a guest that is too near
+        self.roam_tried_at = -math.inf  # when no roaming path was found last (mission s)
+        self.cells = np.zeros((0, 2))  # the free cells' centres (map frame)
+        self.seen = np.zeros(0)  # when each cell was last within the IR's reach (s)
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
@@ -104,12 +124,28 @@ class SeekGuest(MotionLeaf):
             inflate = run.robot.radius_m + self.clearance_m
             self.planner = PathPlanner(self.nav_map.world, inflate)
             self.outlines = map_outlines(run.nav_map)
+            self.cells = self._free_cells(self.planner)
+            self.seen = np.full(len(self.cells), -math.inf)
         return True
+
+    @staticmethod
+    def _free_cells(planner: PathPlanner) -> np.ndarray:
+        """The centres of the map's 1 m cells that the robot can stand on."""
+        x0, y0, x1, y1 = planner.free.bounds
+        nx, ny = max(1, math.ceil((x1 - x0) / CELL_M)), max(1, math.ceil((y1 - y0) / CELL_M))
+        centres = [
+            (x0 + (i + 0.5) * (x1 - x0) / nx, y0 + (j + 0.5) * (y1 - y0) / ny)
+            for j in range(ny)
+            for i in range(nx)
+        ]
+        return np.array([c for c in centres if planner.is_free(c)], dtype=float).reshape(-1, 2)
 
     def initialise(self) -> None:
         self.follower = None
         self.target = None
         self.aim = None
+        self.backing = False
+        self.roam_tried_at = -math.inf
         self._frame = None
         super().initialise()
 
@@ -117,6 +153,7 @@ class SeekGuest(MotionLeaf):
         """Start (or resume after a hold): roam on, or aim at the guest again."""
         self.follower = None
         self.aim = None
+        self.backing = False
 
     # --- what the robot sees ----------------------------------------------------------------
     def unexplained(self) -> list[tuple[float, float]]:
@@ -148,13 +185,22 @@ class SeekGuest(MotionLeaf):
         obs = run.obs
         if obs is not None and obs.ranges is not self._frame:  # a new IR frame
             self._frame = obs.ranges
+            here = self.nav_map.to_map(run.pose())
+            self._look(here)
             echoes = self.unexplained()
-            if echoes:
-                here = self.nav_map.to_map(run.pose())
+            if echoes and not self.backing:
                 self.target = min(echoes, key=lambda p: math.dist(p, here))
         if self.target is not None:
             return self._close_in()
         return self._roam()
+
+    def _look(self, here: tuple[float, float]) -> None:
+        """The cells within the IR's reach of ``here`` are seen now."""
+        if not len(self.cells):
+            return
+        reach = self.run.robot.radius_m + self.run.robot.ir.max_range_m
+        d2 = ((self.cells - np.asarray(here)) ** 2).sum(axis=1)
+        self.seen[d2 <= reach * reach] = self.run.clock.now()
 
     def _clear_towards(self, u: tuple[float, float], gap: float) -> bool:
         """Is the corridor towards the guest clear up to the guest (or ``CLEAR_START_M``)?"""
@@ -174,13 +220,20 @@ class SeekGuest(MotionLeaf):
         assert self.target is not None
         here = self.nav_map.to_map(run.pose())
         gap = math.dist(here, self.target) - run.robot.radius_m
-        if gap <= self.dock_range_m:
-            self.served.append((*self.target, run.clock.now()))
-            run.emit("guest found")
-            return Status.SUCCESS
         dx, dy = self.target[0] - here[0], self.target[1] - here[1]
         n = math.hypot(dx, dy)
         u = (dx / n, dy / n)
+        if self.backing:
+            if run.engine.reached and not run.moving():
+                self.backing = False  # stepped back: now come in towards the guest
+                self.aim = None
+            return Status.RUNNING
+        if gap <= self.dock_range_m and self._approaching(u):
+            self.served.append((*self.target, run.clock.now()))
+            run.emit("guest found")
+            return Status.SUCCESS
+        if self.aim is None and gap < BACK_OFF_GAP_M:
+            return self._back_off(u, gap)
         if self.aim is None or u[0] * self.aim[0] + u[1] * self.aim[1] < math.cos(
             math.radians(10.0)
         ):
@@ -188,6 +241,7 @@ class SeekGuest(MotionLeaf):
                 # someone else stands in the way: leave this guest for now and roam on
                 self.served.append((*self.target, run.clock.now() - self.revisit_s + BLOCKED_S))
                 self.target = None
+                self.follower = None  # roam on from where the robot stops
                 run.engine.stop("smooth")
                 return Status.RUNNING
             self.aim = u
@@ -196,11 +250,44 @@ class SeekGuest(MotionLeaf):
             run.engine.velocity(speed * u[0], speed * u[1])
         return Status.RUNNING
 
+    def _approaching(self, u: tuple[float, float]) -> bool:
+        """Is the robot moving towards the guest (along ``u``), so a stop now faces them?"""
+        if self.aim is None:
+            return False
+        vx, vy = self.run.motion.velocity
+        return vx * u[0] + vy * u[1] >= APPROACH_MPS
+
+    def _back_off(self, u: tuple[float, float], gap: float) -> Status:
+        """Step straight back from a guest that is too near to come in towards, if the way
+        back is clear; else leave the guest for now (as a blocked one) and roam on."""
+        from waiterbt.robot.corridor import Corridor
+
+        run = self.run
+        step = BACK_OFF_TO_M - gap
+        if self.corridor is None:
+            self.corridor = Corridor(run.robot)
+        free = self.corridor.clearance(run.obs.ranges, -u[0], -u[1]) if run.obs else math.nan
+        if not (free == free and free >= step + 0.3):  # NaN: unknown, never taken
+            assert self.target is not None
+            self.served.append((*self.target, run.clock.now() - self.revisit_s + BLOCKED_S))
+            self.target = None
+            return Status.RUNNING
+        x, y = run.motion.position
+        run.engine.move_to(x - u[0] * step, y - u[1] * step)
+        self.backing = True
+        self.follower = None
+        run.emit("step back")
+        return Status.RUNNING
+
     def _roam(self) -> Status:
         run = self.run
         if self.follower is None:
+            now = run.clock.now()
+            if now - self.roam_tried_at < REPLAN_S - 1e-9:
+                return Status.RUNNING  # hemmed in: wait before looking for a way again
             path = self._roam_path()
             if path is None:
+                self.roam_tried_at = now
                 run.engine.stop("smooth")
                 return Status.RUNNING
             glass = Glass.from_config(run.robot.glass)
@@ -220,6 +307,9 @@ class SeekGuest(MotionLeaf):
         return Status.RUNNING
 
     def _roam_path(self) -> list[tuple[float, float]] | None:
+        """A path to the free cell seen least recently (less 20 s per metre away) whose first
+        leg is clear; tries the best few, else steps aside
+        (:func:`~waiterbt.nav.people.escape_path`)."""
         run = self.run
         planner = self.planner
         assert planner is not None
@@ -230,30 +320,17 @@ class SeekGuest(MotionLeaf):
             self.corridor = Corridor(run.robot)
         ranges = run.obs.ranges if run.obs is not None else ()
         here = self.nav_map.to_map(run.pose())
-        x0, y0, x1, y1 = planner.free.bounds
-        for _ in range(_DRAWS):
-            p = (run.rng.uniform(x0, x1), run.rng.uniform(y0, y1))
-            if math.dist(p, here) < 2.0 or not planner.is_free(p):
-                continue
-            path = planner.plan(here, p)
-            if path is not None and first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
-                return path
-        return self._escape(here, ranges)
+        if len(self.cells):
+            dist = np.sqrt(((self.cells - np.asarray(here)) ** 2).sum(axis=1))
+            unseen = np.minimum(run.clock.now() - self.seen, 1e6)
+            score = np.where(dist >= 1.5, unseen - SECONDS_PER_M * dist, -math.inf)
+            for i in np.argsort(-score, kind="stable")[:_TRIES]:
+                if score[i] == -math.inf:
+                    break
+                goal = (float(self.cells[i, 0]), float(self.cells[i, 1]))
+                path = planner.plan(here, goal)
+                if path is not None and first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
+                    return path
+        from waiterbt.nav.people import escape_path
 
-    def _escape(
-        self, here: tuple[float, float], ranges: Sequence[float]
-    ) -> list[tuple[float, float]] | None:
-        """Hemmed in (no roaming path starts clear): a short step (up to 0.3 m) in the
-        clearest of 16 directions, if one is clear for ``CLEAR_START_M``."""
-        from waiterbt.nav.people import CLEAR_START_M
-
-        best, best_free = None, CLEAR_START_M
-        for k in range(16):
-            a = 2 * math.pi * k / 16
-            free = self.corridor.clearance(ranges, math.cos(a), math.sin(a))
-            if free == free and free > best_free:  # NaN: unknown, never chosen
-                best, best_free = a, free
-        if best is None:
-            return None
-        step = min(0.3, best_free - CLEAR_START_M + 0.1)
-        return [here, (here[0] + step * math.cos(best), here[1] + step * math.sin(best))]
+        return escape_path(self.corridor, planner, ranges, here)

@@ -254,8 +254,24 @@ class Run:
             )
         else:
             self._end("completed", f"the duration ({self.duration_s:g} s) ran out")
-        bring_to_rest(self)
+        self._stop_honestly()
         return EXIT_CODES[self.status]
+
+    def _stop_honestly(self) -> None:
+        """Bring the robot to rest after the tree or the duration ended; a collision or a
+        spill during that stop is the run's outcome (it never ends ``completed`` then)."""
+        before, then = (
+            self.truth,
+            f"while stopping at the end ({self.status} at {self.ticks * self.dt:g} s)",
+        )
+        bring_to_rest(self)
+        after = self.truth
+        if after is None:
+            return
+        if after.collisions > (before.collisions if before is not None else 0):
+            self._end("collided", f"the robot touched a wall, an object or a guest {then}")
+        elif after.spilled and not (before is not None and before.spilled):
+            self._end("spilled", f"the drink rose over the rim of the glass {then}")
 
     def _incident(self) -> tuple[str, str] | None:
         """A collision, a spill or a hold without progress that ends the run, or None."""
@@ -311,6 +327,8 @@ class Run:
         step = self.engine.step(ctx.motion, self.dt)
         ctx.motion = step.state
         vx, vy = step.state.velocity
+        if vx * vx + vy * vy > 1e-8:  # moving faster than 0.1 mm/s: the heading of travel
+            ctx.heading = (vx, vy)
         driver.command(vx, vy)
         self.vx.append(vx)
         self.vy.append(vy)

@@ -3,8 +3,10 @@
 The tree finishing, the duration running out, Ctrl-C, a kill or a driver fault all end in
 :func:`bring_to_rest`: the engine stops the robot (smoothly, or at the emergency limits when
 interrupted) while the run keeps ticking without the tree -- so the stop is in the trace --
-and the driver is then told zero whatever happened. A stop that has not finished after
-:data:`STOP_TIMEOUT_S` is cut short with a zero command.
+and the driver is then told zero whatever happened. The tree's e-stop guards still watch a
+smooth stop: when one of their rules finds the way ahead blocked (someone walks into the
+stopping robot), the rest of the stop is at the emergency limits. A stop that has not
+finished after :data:`STOP_TIMEOUT_S` is cut short with a zero command.
 """
 
 from __future__ import annotations
@@ -35,11 +37,24 @@ def bring_to_rest(run: RunView, emergency: bool = False) -> None:
             while run.ctx.moving() and run.ticks < limit:
                 if run.options.realtime:
                     deadline = run.wait(deadline)
+                if not emergency and _guard_sees_danger(run):
+                    emergency = True
+                    run.engine.stop("emergency")
                 run.tick(tree=False)
     except KeyboardInterrupt:
         pass  # a second Ctrl-C: cut to zero at once
     finally:
         run.driver.stop()
+
+
+def _guard_sees_danger(run: RunView) -> bool:
+    """Does one of the tree's e-stop guards find the way ahead blocked now?"""
+    ctx = run.ctx
+    if not ctx.guards or ctx.obs is None:
+        return False
+    vx, vy = ctx.motion.velocity
+    ranges, pose = ctx.obs.ranges, ctx.pose()
+    return any(rule.blocked(ranges, pose, vx, vy) is not None for rule in ctx.guards)
 
 
 def halt(run: RunView) -> None:
