@@ -45,6 +45,28 @@ def test_the_unguarded_wall_run_collides_exits_4_and_says_where(tmp_path, capsys
     assert s["distance_m"] == pytest.approx(s["true_distance_m"], abs=0.05)
 
 
+def test_a_collision_while_stopping_at_the_end_is_the_outcome(tmp_path, capsys):
+    # the duration runs out 1.5 s into the wall run: the smooth closing stop cannot keep off
+    # the box 10 cm behind, so the run is not "completed" but "collided", exit 4
+    path = tmp_path / "wall.yaml"
+    exact = tmp_path / "exact.yaml"
+    exact.write_text("robot: exact\nsim: {odometry_slip: 0, wheel_scale: 0}\n")
+    path.write_text(
+        f"mission: into the wall\nworld: {ROOM}\nrobot: {exact}\nduration: 1.5\n"
+        "tree:\n  move: {by: [-3, 0]}\n"
+    )
+    summary = tmp_path / "s.json"
+    assert main(["run", str(path), "--summary", str(summary)]) == 4
+    first = capsys.readouterr().out.splitlines()[0]
+    assert first.startswith("into the wall: collided after 2.")
+    assert first.endswith("a guest while stopping at the end (completed at 1.5 s)")
+    import json
+
+    s = json.loads(summary.read_text())
+    assert s["status"] == "collided" and s["collisions"] == 1
+    assert 1.5 < s["end"]["t_s"] < s["sim_time_s"]
+
+
 def test_a_spill_ends_the_run_with_exit_5(run, tmp_path):
     ran = run(
         "mission: slosh\nlimits: {speed: 0.5, accel: 3.0, jerk: 100, emergency: {accel: 3.0,"

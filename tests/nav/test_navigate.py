@@ -140,3 +140,55 @@ def test_unknown_and_unreachable_places_are_errors_at_the_value(tmp_path):
     with pytest.raises(InvalidFile) as info:
         load_mission(path)
     assert "inside the e-stop range 0.3 m" in str(info.value)
+
+
+def test_navigate_closes_the_last_gap_to_a_place_with_the_ir(run, tmp_path):
+    # the robot's map has the bar 25 cm nearer than it stands: on arrival by the map the IR
+    # sees it 25 cm too far and navigate closes the gap, so the robot really ends `gap` off it
+    text = EMPTY_BALLROOM.read_text().replace("at: [6.0, 9.7], size", "at: [6.0, 9.45], size")
+    wrong = tmp_path / "wrong_map.yaml"
+    wrong.write_text(text)
+    path = Path(mission(tmp_path, "navigate: {to: bar}"))
+    path.write_text(path.read_text().replace("tree:", f"map: {wrong}\ntree:"))
+    ran = run(str(path), seed=3)
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    closing = [e for e in ran.trace["event"] if "the IR puts bar" in e]
+    assert len(closing) == 1
+    cm = int(closing[0].split("bar ")[1].split(" cm")[0])
+    assert 10 <= cm <= 35  # the map's 25 cm, less or plus the odometry's drift on the way
+    start = load_world(EMPTY_BALLROOM).start
+    true_y = s["true_final_pose"][1] + start[1]
+    gap = (9.7 - 0.3) - true_y - 0.25  # the real bar's front edge to the robot's rim
+    assert gap == pytest.approx(0.45, abs=0.05)
+
+
+def test_a_point_is_not_measured_with_the_ir(run, tmp_path):
+    # the same wrong map, to a point in front of the bar: a point has no surface to measure,
+    # so the robot stops where its belief says and the map's 25 cm error stays
+    text = EMPTY_BALLROOM.read_text().replace("at: [6.0, 9.7], size", "at: [6.0, 9.45], size")
+    wrong = tmp_path / "wrong_map.yaml"
+    wrong.write_text(text)
+    path = Path(mission(tmp_path, "navigate: {to: [6.0, 8.5]}"))
+    path.write_text(path.read_text().replace("tree:", f"map: {wrong}\ntree:"))
+    ran = run(str(path), seed=3)
+    assert ran.summary["status"] == "success"
+    assert not any("the IR puts" in e for e in ran.trace["event"])
+    belief_y = ran.summary["final_pose"][1] + load_world(EMPTY_BALLROOM).start[1]
+    assert belief_y == pytest.approx(8.5, abs=0.02)
+
+
+def test_a_blocked_start_waits_and_plans_again_then_goes(run, tmp_path):
+    # a guest stands in the only way out for 6 s, then leaves the party: navigate waits at rest,
+    # plans again every second, and goes once the way is clear -- it does not fail
+    world = tmp_path / "corridor.yaml"
+    world.write_text(
+        "room: {width: 10, height: 1.2}\nrobot: {start: [1, 0.6]}\n"
+        "guests:\n  - stand: {at: [1.75, 0.6], leave: 6 s}\n"
+    )
+    ran = run(mission(tmp_path, "navigate: {to: [8, 0.6], blocked_timeout: 20 s}", world))
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    events = [e for e in ran.trace["event"] if e]
+    assert any("no free path to (8 0.6) now" in e for e in events)
+    assert not any("no free path for" in e for e in events)

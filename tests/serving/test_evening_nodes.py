@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 ROBOT = Path(__file__).resolve().parents[2] / "robots" / "esther_tray.yaml"
@@ -77,3 +78,60 @@ def test_restock_fills_the_tray_at_the_bar_only(run, tmp_path):
     ran = run(away)
     assert ran.summary["status"] == "failure" and ran.summary["tray_glasses"] == 5
     assert any("restock refused: not at the bar" in e for e in ran.trace["event"])
+
+
+def test_guest_ahead_sees_a_guest_in_front_of_the_way_the_robot_came(run, tmp_path):
+    # a guest 0.6 m from the robot (rim to rim) at a bearing of 67.5 degrees, where sensor 2
+    # looks: in front after a step north (22.5 degrees off the way the robot came), not after
+    # a step east (67.5 degrees off); the simulator's judge agrees both times
+    guest = "  - stand: {at: [1.421, 2.016]}"
+    north = "  sequence: [move: {by: [0, 0.05]}, guest_ahead, serve: {seconds: 1}]"
+    ran = run(write(tmp_path, north, guest))
+    s = ran.summary
+    assert s["status"] == "success" and (s["offers"], s["wasted_docks"]) == (1, 0)
+    east = "  sequence: [move: {by: [0.05, 0]}, guest_ahead, serve: {seconds: 1}]"
+    ran = run(write(tmp_path, east, guest))
+    assert ran.summary["status"] == "failure" and ran.summary["serves"] == 0
+    assert ran.summary["end"]["node"] == "Guest Ahead"
+    # ... where a serve anyway would have been a wasted dock
+    anyway = "  sequence: [move: {by: [0.05, 0]}, serve: {seconds: 1}]"
+    ran = run(write(tmp_path, anyway, guest))
+    assert (ran.summary["offers"], ran.summary["wasted_docks"]) == (0, 1)
+
+
+def test_guest_ahead_does_not_take_the_furniture_for_a_guest(run, tmp_path):
+    # the table is 0.55 m north of the robot after the step (rim to rim), nobody is there
+    tree = "  sequence: [move: {to: [2, 2.7]}, move: {by: [0, 0.05]}, guest_ahead]"
+    ran = run(write(tmp_path, tree, "  []"))
+    s = ran.summary
+    assert s["status"] == "failure" and s["collisions"] == 0
+    assert ran.summary["end"]["node"] == "Guest Ahead"
+
+
+def test_seek_guest_steps_back_from_a_guest_too_near_and_comes_in_towards_them(run, tmp_path):
+    # a guest 0.2 m east of the start (rim to rim): seek_guest steps back west, then comes in
+    # east towards them, so the serve is an offer in front of the robot
+    tree = "  sequence: [seek_guest: {dock_range: 0.8}, dock, guest_ahead, serve: {seconds: 1}]"
+    ran = run(write(tmp_path, tree, "  - stand: {at: [1.7, 1], radius: 0.25}"))
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    assert (s["offers"], s["wasted_docks"]) == (1, 0)
+    events = [e for e in ran.trace["event"] if e]
+    assert any("step back" in e for e in events)
+    first = next(i for i, e in enumerate(ran.trace["event"]) if "step back" in e)
+    assert min(ran.trace["x"][first:]) < -0.05  # it did go west first
+
+
+def test_seek_guest_covers_the_whole_room_when_nobody_is_there(run, tmp_path):
+    # no guest: the roam visits the room cell by cell -- every part of the 6 x 6 m room is
+    # within the IR's reach at some time in 150 s
+    ran = run(write(tmp_path, "  seek_guest: {dock_range: 0.8}", "  []", duration=150), seed=1)
+    x = [1 + v for v in ran.trace["true_x"]]
+    y = [1 + v for v in ran.trace["true_y"]]
+    reach = 0.25 + 1.2
+    cells = [(i + 0.5, j + 0.5) for i in range(6) for j in range(6)]
+    seen = {c for c in cells for px, py in zip(x[::10], y[::10]) if math.dist(c, (px, py)) <= reach}
+    # the cells not seen can only be inside (or hidden by) the table and the bar
+    unseen = set(cells) - seen
+    assert all(math.dist(c, (3, 4.5)) < 1.2 or c[0] > 4.9 for c in unseen), unseen
+    assert len(seen) >= 30

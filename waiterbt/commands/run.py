@@ -200,8 +200,10 @@ _TOLD = ("failure", "collided", "spilled", "held", "fault", "interrupted", "erro
 def headline(s: dict[str, Any]) -> str:
     """The summary's first line: the status, the mission time and, unless the run succeeded,
     which node was running, where the robot was and why it ended (``docs/outcomes.md``)."""
-    text = f"{s['mission']}: {s['status']} after {s['sim_time_s']:.1f} s"
     end = s.get("end")
+    # a collision or a spill is told at its own time (it may come during the closing stop)
+    t = end["t_s"] if end and s["status"] in ("collided", "spilled") else s["sim_time_s"]
+    text = f"{s['mission']}: {s['status']} after {t:.1f} s"
     if end and s["status"] in _TOLD:
         x, y = end["pose"]
         text += f" in '{end['node']}' at ({x:.3f}, {y:.3f}): {end['reason']}"

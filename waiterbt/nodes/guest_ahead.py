@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 import numpy as np
@@ -38,7 +39,7 @@ class GuestAhead(Leaf):
     def __init__(self, name: str, reach: float, angle: float, explained: float):
         super().__init__(name)
         self.reach_m = reach
-        self.angle_rad = angle
+        self.angle_rad = math.radians(angle)
         self.explained_m = explained
         self.outlines: Any = None
         self._bearings = np.zeros(0)

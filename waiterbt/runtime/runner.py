@@ -19,7 +19,7 @@ import math
 import time
 from array import array
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -54,6 +54,11 @@ __all__ = ["EXIT_CODES", "STOP_TIMEOUT_S", "Run", "RunOptions", "RunResult", "ru
 
 #: wall seconds between rewrites of the summary file (and progress reports) during a run
 PROGRESS_PERIOD_S = 1.0
+#: a simulator event that ends the run -> (status, reason)
+INCIDENTS: dict[str, tuple[str, str]] = {
+    "collision": ("collided", "the robot touched a wall, an object or a guest"),
+    "spill": ("spilled", "the drink rose over the rim of the glass"),
+}
 
 _NO_TRANSITIONS: Sequence[Transition] = ()
 
@@ -260,27 +265,22 @@ class Run:
     def _stop_honestly(self) -> None:
         """Bring the robot to rest after the tree or the duration ended; a collision or a
         spill during that stop is the run's outcome (it never ends ``completed`` then)."""
-        before, then = (
-            self.truth,
-            f"while stopping at the end ({self.status} at {self.ticks * self.dt:g} s)",
-        )
-        bring_to_rest(self)
-        after = self.truth
-        if after is None:
+        then = f"while stopping at the end ({self.status} at {self.ticks * self.dt:g} s)"
+        incident = bring_to_rest(self)
+        if incident is None:
             return
-        if after.collisions > (before.collisions if before is not None else 0):
-            self._end("collided", f"the robot touched a wall, an object or a guest {then}")
-        elif after.spilled and not (before is not None and before.spilled):
-            self._end("spilled", f"the drink rose over the rim of the glass {then}")
+        kind, t = incident
+        self._end(*INCIDENTS[kind], at_s=t)
+        assert self.ending is not None
+        self.ending = replace(self.ending, reason=f"{self.ending.reason} {then}")
 
     def _incident(self) -> tuple[str, str] | None:
         """A collision, a spill or a hold without progress that ends the run, or None."""
         ctx, truth = self.ctx, self.truth
         if truth is not None and truth.events:
-            if "collision" in truth.events:
-                return "collided", "the robot touched a wall, an object or a guest"
-            if "spill" in truth.events:
-                return "spilled", "the drink rose over the rim of the glass"
+            for kind in ("collision", "spill"):
+                if kind in truth.events:
+                    return INCIDENTS[kind]
         pose = ctx.pose()
         if "estop" in ctx.events:
             self.stall.estop(pose)
@@ -295,8 +295,9 @@ class Run:
             return "held", f"no progress for {limit:g} s: {why}"
         return None
 
-    def _end(self, status: str, reason: str) -> None:
-        """Set the final status and record which node was running and where the robot was."""
+    def _end(self, status: str, reason: str, at_s: float | None = None) -> None:
+        """Set the final status and record which node was running and where the robot was
+        (at mission time ``at_s``: now, unless given)."""
         self.status = status
         tip = self.tree.tip()
         node = tip.name if tip is not None else self.tree.name
@@ -304,7 +305,7 @@ class Run:
         self.ending = Ending(
             reason=reason,
             node=node,
-            t_s=self.ticks * self.dt,
+            t_s=self.ticks * self.dt if at_s is None else at_s,
             pose=self.ctx.pose(),
             true_pose=(truth.x, truth.y) if truth is not None else None,
         )

@@ -20,15 +20,19 @@ from waiterbt.runtime.view import RunView
 STOP_TIMEOUT_S = 5.0
 
 
-def bring_to_rest(run: RunView, emergency: bool = False) -> None:
+def bring_to_rest(run: RunView, emergency: bool = False) -> tuple[str, float] | None:
     """Stop the robot through the engine (recorded as ``stop`` ticks), then command zero.
 
     Args:
         run: the run whose robot to stop.
         emergency: stop at the emergency limits (Ctrl-C, a kill) instead of smoothly.
+
+    Returns:
+        The first incident of the stop, ``("collision" or "spill", mission time)``, or None.
     """
+    incident: tuple[str, float] | None = None
     if run.driver is None:
-        return
+        return None
     try:
         if run.ctx.moving():
             run.engine.stop("emergency" if emergency else "smooth")
@@ -40,11 +44,19 @@ def bring_to_rest(run: RunView, emergency: bool = False) -> None:
                 if not emergency and _guard_sees_danger(run):
                     emergency = True
                     run.engine.stop("emergency")
+                t = run.ticks * run.dt
                 run.tick(tree=False)
+                truth = run.truth
+                if incident is None and truth is not None and truth.events:
+                    for kind in ("collision", "spill"):
+                        if kind in truth.events:
+                            incident = (kind, t)
+                            break
     except KeyboardInterrupt:
         pass  # a second Ctrl-C: cut to zero at once
     finally:
         run.driver.stop()
+    return incident
 
 
 def _guard_sees_danger(run: RunView) -> bool:
