@@ -105,6 +105,8 @@ class SeekGuest(MotionLeaf):
         self._bearings = np.zeros(0)
         self.backing = False  # stepping back from a guest that is too near
         self.roam_tried_at = -math.inf  # when no roaming path was found last (mission s)
+        self.roam_cell: int | None = None  # the cell the roaming path heads for
+        self.roam_estops = 0  # the run's e-stop count when that path was planned
         self.cells = np.zeros((0, 2))  # the free cells' centres (map frame)
         self.seen = np.zeros(0)  # when each cell was last within the IR's reach (s)
 
@@ -147,6 +149,11 @@ class SeekGuest(MotionLeaf):
         self.backing = False
         self.roam_tried_at = -math.inf
         self._frame = None
+        run = self.run
+        if self.roam_cell is not None and run.estops > self.roam_estops:
+            # an e-stop cut the way to that cell short: someone stands there; try others first
+            self.seen[self.roam_cell] = run.clock.now()
+        self.roam_cell = None
         super().initialise()
 
     def command(self) -> None:
@@ -330,6 +337,7 @@ class SeekGuest(MotionLeaf):
                 goal = (float(self.cells[i, 0]), float(self.cells[i, 1]))
                 path = planner.plan(here, goal)
                 if path is not None and first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
+                    self.roam_cell, self.roam_estops = int(i), run.estops
                     return path
         from waiterbt.nav.people import escape_path
 
