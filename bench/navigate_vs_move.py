@@ -6,12 +6,16 @@ as ``move`` legs that stop at each corner (docs/navigation.md).
 Both run in ``missions/worlds/ballroom_empty.yaml`` with the default robot (odometry drift
 on), the limits of ``missions/evening.yaml`` and a resume-mode e-stop guard. The ``move``
 legs follow the path ``navigate`` plans (its corners, in the odometry frame), so only the
-way of driving it differs.
+way of driving it differs. ``navigate``'s time is split into its path and the short move that
+closes the last gap to the place with the IR (docs/navigation.md#arriving-by-the-ir), which
+the ``move`` legs do not make; "faster" compares the paths. The last column is how far the
+robot truly ends from the 0.45 m gap to the place's outline.
 """
 
 from __future__ import annotations
 
 import argparse
+import csv
 import math
 import tempfile
 from dataclasses import replace
@@ -23,7 +27,8 @@ from waiterbt.nav.places import NavMap
 from waiterbt.nav.planner import PathPlanner
 from waiterbt.robot.profile import DEFAULT, RobotProfile
 from waiterbt.runtime.runner import RunOptions, run_mission
-from waiterbt.sim.world import load_world
+from waiterbt.sim.randomise import clearance
+from waiterbt.sim.world import World, load_world
 
 ROOT = Path(__file__).resolve().parent.parent
 WORLD = ROOT / "missions" / "worlds" / "ballroom_empty.yaml"
@@ -38,11 +43,26 @@ tree:
 """
 
 
-def run(text: str, seed: int, robot: RobotProfile) -> dict:
+def run(text: str, seed: int, robot: RobotProfile) -> tuple[dict, float]:
+    """The summary, and when the IR closing move began (the run's end if there was none)."""
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "m.yaml"
         path.write_text(text)
-        return run_mission(load_mission(path), RunOptions(seed=seed, robot=robot)).summary
+        trace = Path(tmp) / "t.csv"
+        summary = run_mission(
+            load_mission(path), RunOptions(seed=seed, robot=robot, trace=str(trace))
+        ).summary
+        with trace.open() as f:
+            closing = [float(r["t"]) for r in csv.DictReader(f) if "the IR puts" in r["event"]]
+        return summary, closing[0] if closing else summary["sim_time_s"]
+
+
+def true_gap(summary: dict, world: World, place: str) -> float:
+    """The robot's true rim-to-outline gap to ``place`` at the end, in cm off 0.45 m."""
+    x, y = summary["true_final_pose"]
+    obj = next(o for o in world.objects if getattr(o, "name", "") == place)
+    gap = clearance(obj, (x + world.start[0], y + world.start[1])) - DEFAULT.radius_m
+    return (gap - 0.45) * 100
 
 
 def main() -> None:
@@ -58,11 +78,12 @@ def main() -> None:
     planner = PathPlanner(world, DEFAULT.radius_m + 0.15)
     places = [f"table {k}" for k in range(1, 9)] + ["bar"]
     print(
-        "| to | legs | navigate s | move legs s | faster | collisions | peak slosh | end error cm |"
+        "| to | legs | navigate s (path + IR closing) | move legs s | faster (paths) |"
+        " collisions | peak slosh | belief error cm | gap off 0.45 m, cm (navigate / legs) |"
     )
-    print("|---|---|---|---|---|---|---|---|")
+    print("|---|---|---|---|---|---|---|---|---|")
     for place in places:
-        nav = run(
+        nav, closing_at = run(
             HEAD.format(name="nav", world=WORLD) + f"    - navigate: {{to: {place}}}\n",
             args.seed,
             robot,
@@ -77,17 +98,20 @@ def main() -> None:
             f"        - move: {{to: [{x - world.start[0]:.6f}, {y - world.start[1]:.6f}]}}\n"
             for x, y in path[1:]
         )
-        moves = run(
+        moves, _ = run(
             HEAD.format(name="legs", world=WORLD) + "    - sequence:\n" + legs, args.seed, robot
         )
         end = math.dist(nav["final_pose"], nav["true_final_pose"]) * 100
+        closing = nav["sim_time_s"] - closing_at
         print(
-            f"| {place} | {len(path) - 1} | {nav['sim_time_s']:.1f} ({nav['status']}) |"
+            f"| {place} | {len(path) - 1} |"
+            f" {closing_at:.1f} + {closing:.1f} ({nav['status']}) |"
             f" {moves['sim_time_s']:.1f} ({moves['status']}) |"
-            f" {moves['sim_time_s'] / nav['sim_time_s']:.2f}x |"
+            f" {moves['sim_time_s'] / closing_at:.2f}x |"
             f" {nav['collisions']} / {moves['collisions']} |"
             f" {100 * nav['slosh_peak_ratio']:.0f} % / {100 * moves['slosh_peak_ratio']:.0f} % |"
             f" {end:.1f} |"
+            f" {true_gap(nav, world, place):+.1f} / {true_gap(moves, world, place):+.1f} |"
         )
 
 

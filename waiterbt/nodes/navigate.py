@@ -31,6 +31,8 @@ REPLAN_S = 1.0
 #: on arrival at a named place, an IR-measured error along the way to it larger than this
 #: is closed by a short move (m; docs/navigation.md#arriving-by-the-ir)
 CLOSE_MIN_M = 0.02
+#: ... measured by the sensor facing the place, if one is within this of the line to it (deg)
+FACING_DEG = 25.0
 
 
 class Navigate(MotionLeaf):
@@ -126,6 +128,7 @@ class Navigate(MotionLeaf):
         self.planned_at = 0.0
         self.closing = False  # the last, IR-measured short move to a named place
         self.aside = False  # following a step aside (hemmed in), not a path to the place
+        self.expected: Any = None  # the IR ranges the map predicts (arriving by the IR)
 
     def _planner(self) -> PathPlanner:
         """The map's planner; one that also keeps off the people seen now, if any."""
@@ -257,9 +260,10 @@ class Navigate(MotionLeaf):
         return Status.RUNNING
 
     def _close_by_ir(self) -> bool:
-        """At rest by the belief at a named place the IR can see: measure the gap to it with
-        the two sensors facing it and start a short move that makes it ``gap`` (the odometry
-        has drifted; ``docs/navigation.md#arriving-by-the-ir``). False when there is nothing
+        """At rest by the belief at a named place the IR can see: compare the sensor facing
+        it with the range the map predicts from the belief, and start a short move that
+        closes the difference (the odometry has drifted;
+        ``docs/navigation.md#arriving-by-the-ir``). False when there is nothing
         to close: the place is black or a point, unseen (beyond the IR's range), or already
         within ``CLOSE_MIN_M`` of ``gap``."""
         run = self.run
@@ -273,17 +277,27 @@ class Navigate(MotionLeaf):
         if d < 1e-9:
             return False
         u = (dx / d, dy / d)
-        # each facing sensor's range, as the gap along u (its bearing is off u by a little)
-        seen = []
-        for i in run.sensors_for_heading(*u):
-            r = run.obs.ranges[i]
-            a = math.radians(run.robot.ir.bearings_deg[i])
-            cos = math.cos(a) * u[0] + math.sin(a) * u[1]
-            if math.isfinite(r) and r > 0 and cos > 0:
-                seen.append(r * cos)
-        if not seen:
+        if self.expected is None:
+            from waiterbt.sim.geometry import build_scene
+            from waiterbt.sim.raycast import IRArray
+
+            self.expected = IRArray(
+                run.robot.ir, run.robot.radius_m, build_scene(self.nav_map.world)
+            )
+        # what the sensor facing the place reads against what the map says it should read
+        # from the belief, as a distance along u; only a sensor within 25 degrees of u: one
+        # further off grazes a round table, where a small sideways error reads as a big one
+        predicted = self.expected.true_ranges(here[0], here[1], np.zeros((0, 2)), np.zeros(0))
+        bearings = run.robot.ir.bearings_deg
+        cosines = [
+            math.cos(math.radians(b)) * u[0] + math.sin(math.radians(b)) * u[1] for b in bearings
+        ]
+        i = max(range(len(bearings)), key=lambda k: cosines[k])
+        r, p = run.obs.ranges[i], float(predicted[i])
+        ok = math.isfinite(r) and r > 0 and p <= run.robot.ir.max_range_m
+        if not ok or cosines[i] < math.cos(math.radians(FACING_DEG)):
             return False
-        off = min(seen) - self.gap_m
+        off = (r - p) * cosines[i]
         if abs(off) <= CLOSE_MIN_M:
             return False
         x, y = run.motion.position
