@@ -153,6 +153,11 @@ class Driver(ABC):
         """
         return np.zeros((0, 3))
 
+    def guests_present(self) -> np.ndarray:
+        """Which guests are in the room now, one boolean per row of :meth:`guests` (a guest
+        may arrive late or leave early: ``docs/worlds.md``); none on a real robot."""
+        return np.zeros(0, dtype=bool)
+
     def __enter__(self) -> Driver:
         return self
 

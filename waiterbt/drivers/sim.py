@@ -16,6 +16,9 @@
 - ``notice(events)`` judges the tree's ``serve`` events (offers, drinks taken, wasted docks:
   :mod:`waiterbt.sim.serving`, ``docs/serving.md``) and refills the tray on ``restock`` when
   the robot is at the bar; the tray's glasses come back in ``Observation.tray``.
+- Guests may come in late and leave early (``arrive``/``leave`` in the world file): one not
+  in the room is seen by nothing and touches nothing (:mod:`waiterbt.sim.guests`);
+  ``guests_present()`` says who is there, and ``guests()`` gives NaN places for the others.
 - ``truth()`` is the ground truth, also in the start frame; ``origin`` is the start's world
   position, to draw a run on the world's map. Its ``metrics`` are the serving figures.
 - Odometry drifts (``docs/navigation.md``): each wheel's effective radius is off by a
@@ -109,8 +112,12 @@ class SimDriver(Driver):
             self._odo_out = base.forward[:2, :].tolist()  # wheel angles -> body displacement
             self._scale_list = self._scale.tolist()
         self._slips: list[list[float]] = []
+        present = self.crowd.present.tolist() if self.crowd.scheduled else None
         self.serving = Serving(
-            [g.thirst for g in world.guests], robot.tray.glasses, np.random.default_rng(serve_seq)
+            [g.thirst for g in world.guests],
+            robot.tray.glasses,
+            np.random.default_rng(serve_seq),
+            present,
         )
         self._tray = robot.tray.glasses is not None
         self._heading: tuple[float, float] | None = None  # last direction of travel
@@ -238,7 +245,20 @@ class SimDriver(Driver):
             self._events.append("spill")
         self._over_rim = over
         crowd.step(dt_s, p1, radius)
+        if crowd.changes:
+            self._comings_and_goings()
         self.t += dt_s
+
+    def _comings_and_goings(self) -> None:
+        """Guests came in or went during the last step: the serving figures follow them, and
+        the bound on the guests' clearance (:meth:`_near`) is measured afresh."""
+        for t, g, came in self.crowd.changes:
+            if came:
+                self.serving.arrive(g, t)
+                self._guests_clear = (0.0, 0.0, 0.0, -math.inf)
+            else:
+                self.serving.leave(g, t)
+        self.crowd.changes.clear()
 
     def _near(self, p: tuple[float, float], reach_m: float) -> bool:
         """Could the disc reaching ``reach_m`` around ``p`` touch anything?
@@ -310,10 +330,18 @@ class SimDriver(Driver):
         )
 
     def guests(self) -> np.ndarray:
-        """Every guest as a row (x, y, radius), in the start frame."""
+        """Every guest as a row (x, y, radius), in the start frame; a guest not in the room
+        (not yet arrived or gone, :meth:`guests_present`) has x and y NaN."""
         rows = self._guest_rows
         np.subtract(self.crowd.pos, self._origin, out=rows[:, :2])
-        return rows.copy()
+        out = rows.copy()
+        if self.crowd.scheduled:
+            out[~self.crowd.present, :2] = np.nan
+        return out
+
+    def guests_present(self) -> np.ndarray:
+        """Which guests are in the room now, one boolean per row of :meth:`guests`."""
+        return self.crowd.present.copy()
 
     def close(self) -> None:
         """Stop the simulated robot; later calls raise. Safe to call twice."""

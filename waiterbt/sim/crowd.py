@@ -6,7 +6,8 @@ world file as::
 
     guests:
       - crowd: {count: [18, 30], area: [[0.5, 1.5], [11.5, 9.2]],
-                kinds: {stand: 0.5, wander: 0.4, waypoints: 0.1}, speed: [0.3, 0.9]}
+                kinds: {stand: 0.5, wander: 0.4, waypoints: 0.1}, speed: [0.3, 0.9],
+                arrive: [0 s, 480 s], stay: [600 s, 1800 s]}
 """
 
 from __future__ import annotations
@@ -28,7 +29,9 @@ class CrowdSpec:
 
     Ranges are ``(low, high)``, inclusive, drawn uniformly for each guest; ``kinds`` are
     (kind, weight) pairs. Guests keep ``gap_m`` from furniture and other guests and
-    ``keep_clear_m`` between their rim and the robot's start.
+    ``keep_clear_m`` between their rim and the robot's start. ``arrive`` and ``stay`` (s)
+    schedule each guest's evening: it comes in at a time drawn from ``arrive`` and leaves
+    a time drawn from ``stay`` later (``stay`` None: it stays to the end).
     """
 
     count: tuple[int, int]
@@ -39,6 +42,8 @@ class CrowdSpec:
     pause_s: tuple[float, float] = (3.0, 3.0)  # wanderers' mean rest
     points: tuple[int, int] = (2, 4)  # walkers' waypoints, the start included
     thirst: tuple[float, float] = (1.0, 1.0)  # chance of taking a drink when offered
+    arrive: tuple[float, float] = (0.0, 0.0)  # s, when each guest comes in
+    stay: tuple[float, float] | None = None  # s, how long each stays (None: to the end)
     gap_m: float = 0.1
     keep_clear_m: float = 1.0
     name: str = ""
@@ -54,6 +59,16 @@ CROWD_RANGES = {
     "points": Param("points", "int", None, (2, 4), "waypoints per walker", min=2, max=20),
     "thirst": Param(
         "thirst", "float", None, (1.0, 1.0), "chance of taking an offered drink", min=0, max=1
+    ),
+    "arrive": Param("arrive", "float", "s", (0.0, 0.0), "when each guest comes in", min=0.0),
+    "stay": Param(
+        "stay",
+        "float",
+        "s",
+        None,
+        "how long each guest stays (default: to the end)",
+        min=0.0,
+        exclusive_min=True,
     ),
 }
 CROWD = [
@@ -97,6 +112,8 @@ def parse_crowd(
         pause_s=ranges["pause"],
         points=ranges["points"],
         thirst=ranges["thirst"],
+        arrive=ranges["arrive"],
+        stay=ranges["stay"],
         gap_m=v["gap"],
         keep_clear_m=v["keep_clear"],
         name=v["name"],

@@ -20,6 +20,16 @@ robot sees always moves in fine steps. Far guests only matter by their statistic
 are when they come near); a long step obeys the same politeness checks, with the room left
 for others sized for it.
 
+Comings and goings: a guest with an ``arrive`` time (``docs/worlds.md``) is absent until
+then, and one with a ``leave`` time absent from then on. An absent guest is parked far
+outside the room (:data:`PARKED_M`), so that nothing -- the IR, collisions, the serving
+reach, the other guests' pushes and room to leave -- has to test who is there: it is beyond
+all of their reach; and it does not step. :attr:`Crowd.present` says who is there. A guest
+whose time has come appears at its place as soon as that place is clear of the robot's disc
+(by ``keep_off_m``) and of the guests present; until then it keeps waiting outside. A guest
+vanishes at its departure wherever it is. A crowd without arrivals or departures runs
+exactly the code it ran before they existed.
+
 Random choices (a wanderer's destinations, speeds and pauses) come from the generator handed
 in, so the crowd is reproducible from the simulator's seed.
 
@@ -57,6 +67,10 @@ _WANDER_RANGE_M = 4.0
 _SPEED_SPREAD = (0.6, 1.4)  # a wanderer's speed on each walk, relative to its own
 _MARGIN_M = 0.02  # extra room between two guests stepping at once
 _INV_PERSONAL = 1.0 / _PERSONAL_M
+#: absent guests wait this far out (m, x and y), 10 m apart: beyond everything's reach
+PARKED_M = 1.0e6
+_PARKED_GAP_M = 10.0
+_DUE_EPS_S = 1e-9  # an arrival or departure falls due this much before its time (round-off)
 #: up to this many stepping guests, steps are worked out in plain floats (NumPy's per-call
 #: overhead costs more than the arithmetic); both paths give the same results
 FEW = 32
@@ -203,6 +217,89 @@ class Crowd:
                 self.target[k] = specs[i].path[1]
             else:
                 self._new_destination(k)
+        self._schedule(specs)
+
+    # --- comings and goings -----------------------------------------------------------------
+    def _schedule(self, specs: tuple[GuestSpec, ...]) -> None:
+        """Park the late guests and queue every arrival and departure (module docstring)."""
+        #: which guests are in the room now; the simulator, recorders and plots read it
+        self.present = np.array([s.arrive_s <= 0 for s in specs], dtype=bool)
+        #: does any guest arrive late or leave? (False: everyone is there all the time)
+        self.scheduled = any(s.scheduled for s in specs)
+        #: the simulated time (s), kept only when :attr:`scheduled`
+        self.t_s = 0.0
+        #: (time s, guest, True: came in / False: went) since the simulator last took them
+        self.changes: list[tuple[float, int, bool]] = []
+        #: the moving guests' rows (into ``self.moving``) that are present; None: all of them
+        self._here_rows: np.ndarray | None = None
+        self._mover_row = {int(g): k for k, g in enumerate(self.moving)}
+        self._places = self.pos.copy()  # where each guest appears
+        events = [(s.arrive_s, g, True) for g, s in enumerate(specs) if s.arrive_s > 0]
+        events += [(s.leave_s, g, False) for g, s in enumerate(specs) if s.leave_s < math.inf]
+        self._events = sorted(events, key=lambda e: (e[0], e[1], e[2]), reverse=True)  # pop()
+        self._due: list[int] = []  # arrivals whose time has come, waiting for a clear place
+        for g in np.flatnonzero(~self.present):
+            self.pos[g] = self._parked(int(g))
+        self._update_rows()
+        self._next_s = self._next_due()
+
+    def _parked(self, g: int) -> tuple[float, float]:
+        return (PARKED_M + _PARKED_GAP_M * g, PARKED_M)
+
+    def _next_due(self) -> float:
+        """When :meth:`_comings_and_goings` must next run (every step while one waits)."""
+        if self._due:
+            return -math.inf
+        return self._events[-1][0] - _DUE_EPS_S if self._events else math.inf
+
+    def _update_rows(self) -> None:
+        """The present moving guests (``_here_rows``) and the fine set, after a change."""
+        here = self.present[self.moving]
+        self._here_rows = None if here.all() else self._rows[here]
+        self._fine = self._fine[here[self._fine]]
+
+    def _comings_and_goings(self, robot_xy: tuple[float, float], robot_r: float) -> None:
+        """Guests whose time has come leave, or come in where there is room."""
+        t, events, changed = self.t_s, self._events, False
+        while events and events[-1][0] - _DUE_EPS_S <= t:
+            _, g, coming = events.pop()
+            if coming:
+                self._due.append(g)
+            elif g in self._due:  # it could never come in: it goes without having been here
+                self._due.remove(g)
+            elif self.present[g]:
+                self.present[g] = False
+                self.pos[g] = self._parked(g)
+                self.changes.append((t, g, False))
+                changed = True
+        waiting = []
+        for g in self._due:
+            if self._clear(g, robot_xy, robot_r):
+                self.present[g] = True
+                self.pos[g] = self._places[g]
+                k = self._mover_row.get(g)
+                if k is not None:
+                    self.blocked_s[k] = 0.0
+                    self.detour_s[k] = 0.0
+                self.changes.append((t, g, True))
+                changed = True
+            else:
+                waiting.append(g)
+        self._due = waiting
+        if changed:
+            self._update_rows()
+        self._next_s = self._next_due()
+
+    def _clear(self, g: int, robot_xy: tuple[float, float], robot_r: float) -> bool:
+        """Is guest ``g``'s place clear of the robot (by ``keep_off_m``) and of the guests?"""
+        x, y = self._places[g]
+        r = float(self.radius[g])
+        if math.hypot(x - robot_xy[0], y - robot_xy[1]) < r + robot_r + self.keep_off_m:
+            return False
+        here = np.flatnonzero(self.present)
+        rel = self.pos[here] - self._places[g]
+        gap = self.radius[here] + r + _MARGIN_M
+        return not bool((np.einsum("gj,gj->g", rel, rel) < gap * gap).any())
 
     def _new_destination(self, k: int) -> None:
         """Wanderer ``k`` picks a free place within reach, a walking speed and a pause."""
@@ -228,6 +325,10 @@ class Crowd:
     def step(self, dt_s: float, robot_xy: tuple[float, float], robot_radius_m: float) -> None:
         """Let ``dt_s`` seconds pass; guests step whenever a whole period has gone by."""
         self._clock_s += dt_s
+        if self.scheduled:
+            self.t_s += dt_s
+            if self.t_s >= self._next_s:
+                self._comings_and_goings(robot_xy, robot_radius_m)
         while self._clock_s >= self.period_s - 1e-12:
             self._clock_s -= self.period_s
             if len(self.moving):
@@ -236,10 +337,18 @@ class Crowd:
     def _period(self, robot_xy: tuple[float, float], robot_r: float) -> None:
         """One ``period_s``: every ``lod_s`` sort and step them all, else only the near."""
         if self._steps % self._lod_every == 0:
-            rel = self.pos[self.moving] - np.array(robot_xy, dtype=float)
-            far = np.einsum("kj,kj->k", rel, rel) > self.fine_m * self.fine_m
-            self._fine = np.flatnonzero(~far)
-            self._step_some(self._rows, np.where(far, self.lod_s, self.period_s), robot_xy, robot_r)
+            rows = self._here_rows
+            if rows is None:  # every moving guest is here
+                rel = self.pos[self.moving] - np.array(robot_xy, dtype=float)
+                far = np.einsum("kj,kj->k", rel, rel) > self.fine_m * self.fine_m
+                self._fine = np.flatnonzero(~far)
+                rows = self._rows
+            else:  # the same for those present
+                rel = self.pos[self.moving[rows]] - np.array(robot_xy, dtype=float)
+                far = np.einsum("kj,kj->k", rel, rel) > self.fine_m * self.fine_m
+                self._fine = rows[~far]
+            if len(rows):
+                self._step_some(rows, np.where(far, self.lod_s, self.period_s), robot_xy, robot_r)
         elif len(self._fine):
             dt = np.full(len(self._fine), self.period_s)
             self._step_some(self._fine, dt, robot_xy, robot_r)

@@ -17,7 +17,11 @@ after :data:`ATTEMPTS` rejections in a row the world is refused with an
 The draws come from their own stream, ``SeedSequence(seed, spawn_key=(WORLD_STREAM,))``,
 apart from the simulator's streams of the same seed: the same file and seed give the same
 world, bit for bit. The guests' ``thirst`` is drawn from a second stream
-(``spawn_key=(WORLD_STREAM, THIRST_STREAM)``), so giving a crowd a thirst moves no one.
+(``spawn_key=(WORLD_STREAM, THIRST_STREAM)``), so giving a crowd a thirst moves no one, and
+their arrival and departure times from a third (``spawn_key=(WORLD_STREAM, ARRIVAL_STREAM)``:
+each guest of each crowd in turn draws its arrival from ``arrive``, then its stay from
+``stay``, when the crowd gives it), so scheduling a crowd's evening changes no place and no
+thirst.
 """
 
 from __future__ import annotations
@@ -48,6 +52,8 @@ ATTEMPTS = 200
 WORLD_STREAM = 0x776F726C64
 #: the guests' thirst has its own stream: adding it to a crowd changes no place
 THIRST_STREAM = 1
+#: ... and so do their arrival and departure times
+ARRIVAL_STREAM = 2
 #: a jittered object keeps the start this clear (or as clear as it was, if that is less)
 START_CLEAR_M = 0.5
 
@@ -73,15 +79,33 @@ def sample_world(world: World, seed: int) -> World:
     rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(WORLD_STREAM,)))
     thirst_key = (WORLD_STREAM, THIRST_STREAM)
     thirst_rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=thirst_key))
+    times_key = (WORLD_STREAM, ARRIVAL_STREAM)
+    times_rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=times_key))
     furnished = replace(world, objects=_jitter(world, rng, seed), crowds=())
     guests = list(world.guests)
     for crowd in world.crowds:
         people = _people(furnished, crowd, guests, rng, seed)
         lo, hi = crowd.thirst
-        guests += [
+        people = [
             replace(g, thirst=float(thirst_rng.uniform(lo, hi)) if hi > lo else lo) for g in people
         ]
+        if crowd.arrive != (0.0, 0.0) or crowd.stay is not None:
+            people = [_schedule(g, crowd, times_rng) for g in people]
+        guests += people
     return replace(furnished, guests=tuple(guests))
+
+
+def _schedule(guest: GuestSpec, crowd: CrowdSpec, rng: np.random.Generator) -> GuestSpec:
+    """``guest`` with its arrival drawn from the crowd's ``arrive``, its departure ``stay``
+    later (one draw each, in that order; a range of one value draws nothing)."""
+    arrive = _uniform(rng, crowd.arrive)
+    leave = math.inf if crowd.stay is None else arrive + _uniform(rng, crowd.stay)
+    return replace(guest, arrive_s=arrive, leave_s=leave)
+
+
+def _uniform(rng: np.random.Generator, bounds: tuple[float, float]) -> float:
+    lo, hi = bounds
+    return float(rng.uniform(lo, hi)) if hi > lo else lo
 
 
 # --- furniture --------------------------------------------------------------------------------

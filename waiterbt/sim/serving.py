@@ -15,8 +15,11 @@ The ``serve`` node emits a ``serve`` event when it starts; the simulator hands i
 Otherwise the serve is a **wasted dock**. Every guest within reach in front is offered a
 drink; in order of distance, each takes one with the probability of its ``thirst`` (world
 files, ``docs/worlds.md``) while the tray has glasses. A **wait** is the time a guest spends
-without an offer: from the start of the run (or the guest's last offer) to its next offer or
-the end of the run; ``longest_wait_s`` is the longest of them all.
+in the room without an offer: from its arrival (the start of the run for a guest there from
+the start) or its last offer to its next offer, its departure or the end of the run;
+``longest_wait_s`` is the longest of them all. Only guests present can be in reach (the
+simulator parks the absent far away, :mod:`waiterbt.sim.guests`); :meth:`Serving.arrive` and
+:meth:`Serving.leave` open and close their waits.
 
 The tray (``tray: {glasses: N}`` in the robot profile) holds ``N`` places; a drink taken
 empties one, a restock at the bar fills them all. Each glass's peak slosh is followed from
@@ -44,10 +47,17 @@ class Serving:
     """The offers, drinks and waits of one run, and the tray's glasses.
 
     ``thirst`` is each guest's chance of taking an offered drink; ``glasses`` the tray's
-    places (None: no tray, drinks never run out); ``rng`` decides who takes one.
+    places (None: no tray, drinks never run out); ``rng`` decides who takes one;
+    ``present`` who is there at the start (None: everyone, and no one comes or goes).
     """
 
-    def __init__(self, thirst: Sequence[float], glasses: int | None, rng: np.random.Generator):
+    def __init__(
+        self,
+        thirst: Sequence[float],
+        glasses: int | None,
+        rng: np.random.Generator,
+        present: Sequence[bool] | None = None,
+    ):
         n = len(thirst)
         self.thirst = [float(p) for p in thirst]
         self.rng = rng
@@ -59,7 +69,14 @@ class Serving:
         self.wasted = 0
         self.restocks = 0
         self.offered: set[int] = set()
-        self._last_offer = [0.0] * n
+        #: comings and goings are followed (else everyone is there from start to end)
+        self.scheduled = present is not None
+        #: each guest's open wait began then (s); None: the guest is not in the room
+        self._last_offer: list[float | None] = [0.0] * n
+        if present is not None:
+            self._last_offer = [0.0 if here else None for here in present]
+        #: the guests who have been in the room at some time
+        self.came = {g for g, last in enumerate(self._last_offer) if last is not None}
         self._longest_closed = 0.0
         #: the peak slosh ratio of each glass on the tray (loaded places only)
         self._carried: list[float] = [0.0] * (glasses or 0)
@@ -98,7 +115,10 @@ class Serving:
         self.offers += 1
         events = [f"offer {len(guests)}"]
         for g in guests:
-            self._longest_closed = max(self._longest_closed, t_s - self._last_offer[g])
+            last = self._last_offer[g]
+            if last is None:  # not in the room: in_reach never returns such a guest
+                raise ValueError(f"guest {g} was offered a drink while not in the room")
+            self._longest_closed = max(self._longest_closed, t_s - last)
             self._last_offer[g] = t_s
             self.offered.add(g)
             if self.glasses is not None and self.glasses <= 0:
@@ -110,6 +130,18 @@ class Serving:
                     self.glasses -= 1
                     self.delivered_peaks.append(self._carried.pop(0))
         return events
+
+    def arrive(self, g: int, t_s: float) -> None:
+        """Guest ``g`` came into the room at ``t_s``: its wait begins."""
+        self._last_offer[g] = t_s
+        self.came.add(g)
+
+    def leave(self, g: int, t_s: float) -> None:
+        """Guest ``g`` left at ``t_s``: its wait ends there, offered or not."""
+        last = self._last_offer[g]
+        if last is not None:
+            self._longest_closed = max(self._longest_closed, t_s - last)
+        self._last_offer[g] = None
 
     def restock(self) -> int:
         """Fill every empty place of the tray; returns the glasses added."""
@@ -131,8 +163,11 @@ class Serving:
     # --- the figures ---------------------------------------------------------------------------
     def longest_wait_s(self, t_s: float) -> float:
         """The longest any guest went without an offer, up to ``t_s`` (open waits included)."""
-        open_waits = [t_s - last for last in self._last_offer]
-        return max([self._longest_closed, *open_waits]) if open_waits else 0.0
+        if self.scheduled:
+            open_waits = [t_s - last for last in self._last_offer if last is not None]
+        else:
+            open_waits = [t_s - last for last in self._last_offer]  # type: ignore[operator]
+        return max([self._longest_closed, *open_waits])
 
     def metrics(self, t_s: float) -> dict[str, Any]:
         """The summary fields at simulated time ``t_s`` (``docs/serving.md``)."""
@@ -142,7 +177,8 @@ class Serving:
             return round(count / hours, 6) if hours > 0 else None
 
         out: dict[str, Any] = {
-            "guests": len(self.thirst),
+            "guests": len(self.came),
+            **({"guests_total": len(self.thirst)} if self.scheduled else {}),
             "serves": self.serves,
             "offers": self.offers,
             "guests_offered": len(self.offered),

@@ -106,6 +106,13 @@ class GuestSpec:
     path: tuple[Vec, ...] = ()
     name: str = ""
     thirst: float = 1.0  # chance of taking a drink when offered one (docs/serving.md)
+    arrive_s: float = 0.0  # when it comes in (0: there from the start)
+    leave_s: float = math.inf  # when it goes (inf: stays to the end)
+
+    @property
+    def scheduled(self) -> bool:
+        """True if the guest is not there for the whole run (it arrives late or leaves)."""
+        return self.arrive_s > 0 or self.leave_s < math.inf
 
 
 @dataclass(frozen=True)
@@ -194,8 +201,11 @@ _G_SPEED = Param("speed", "float", "m/s", 0.6, "walking speed", min=0.0, max=2.0
 _G_THIRST = Param(
     "thirst", "float", None, 1.0, "chance of taking a drink when offered", min=0.0, max=1.0
 )
+_G_ARRIVE = Param("arrive", "float", "s", 0.0, "when it comes in (0: from the start)", min=0.0)
+_G_LEAVE = Param("leave", "float", "s", math.inf, "when it goes (after 'arrive')", min=0.0)
+_G_TIMES = [_G_ARRIVE, _G_LEAVE]
 GUEST_KINDS: dict[str, list[Param]] = {
-    "stand": [_AT, _G_RADIUS, _NAME, _G_THIRST],
+    "stand": [_AT, _G_RADIUS, _NAME, _G_THIRST, *_G_TIMES],
     "wander": [
         _AT,
         _G_RADIUS,
@@ -203,6 +213,7 @@ GUEST_KINDS: dict[str, list[Param]] = {
         Param("pause", "float", "s", 3.0, "mean rest between walks", min=0.0),
         _NAME,
         _G_THIRST,
+        *_G_TIMES,
     ],
     "waypoints": [
         Param("path", "list", "m", doc="[[x, y], ...], walked in a loop from the first"),
@@ -210,6 +221,7 @@ GUEST_KINDS: dict[str, list[Param]] = {
         _G_SPEED,
         _NAME,
         _G_THIRST,
+        *_G_TIMES,
     ],
 }
 _TOP = [
@@ -351,15 +363,23 @@ def _object(kind: str, v: dict[str, Any], raw: MarkedMap) -> Wall | Box | Table:
 
 
 def _guest(reader: Reader, kind: str, v: dict[str, Any], raw: MarkedMap) -> GuestSpec | None:
+    arrive, leave = v["arrive"], v["leave"]
+    if leave <= arrive:
+        mark = raw.value_mark("leave")
+        reader.error(mark, f"'leave' ({leave:g} s) must be after 'arrive' ({arrive:g} s)")
+        return None
     if kind == "waypoints":
         path = _points(reader, raw["path"], raw.value_mark("path"), "'path'", 2)
         if path is None:
             return None
         return GuestSpec(
-            kind, path[0], v["radius"], v["speed"], 0.0, tuple(path), v["name"], v["thirst"]
-        )
+            kind, path[0], v["radius"], v["speed"], 0.0, tuple(path), v["name"], v["thirst"],
+            arrive, leave,
+        )  # fmt: skip
     speed, pause = v.get("speed", 0.0), v.get("pause", 0.0)
-    return GuestSpec(kind, v["at"], v["radius"], speed, pause, (), v["name"], v["thirst"])
+    return GuestSpec(
+        kind, v["at"], v["radius"], speed, pause, (), v["name"], v["thirst"], arrive, leave
+    )
 
 
 def _describe(o: Box | Table) -> str:
@@ -493,7 +513,8 @@ def polygons_overlap(p: list[Vec], q: list[Vec]) -> bool:
 
 
 def check_start(world: World, radius_m: float, diags: Diagnostics) -> None:
-    """The robot's disc (``radius_m``) at the start must not touch a wall, object or guest."""
+    """The robot's disc (``radius_m``) at the start must not touch a wall, object or guest
+    (a guest arriving later comes in only when the robot is out of its way)."""
     p = world.start
     where = f"the robot (radius {radius_m:g} m) at ({p[0]:g}, {p[1]:g})"
     solid = world.solid_at(p, radius_m)
@@ -504,6 +525,8 @@ def check_start(world: World, radius_m: float, diags: Diagnostics) -> None:
             diags.error(world.start_mark, f"{where} overlaps a wall")
             break
     for guest in world.guests:
+        if guest.arrive_s > 0:  # it comes in when the robot is out of its way
+            continue
         if math.dist(p, guest.start) < radius_m + guest.radius:
             diags.error(world.start_mark, f"{where} overlaps a guest")
             break
