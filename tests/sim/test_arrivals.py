@@ -109,8 +109,8 @@ def test_sampled_times_are_in_their_ranges_and_move_no_one(ballroom):
 def test_sampled_times_are_reproducible_from_the_seed(ballroom):
     timed = scheduled(ballroom, (0.0, 480.0), None)
     first = [g.arrive_s for g in sample_world(timed, 5).guests]
-    assert first == [g.arrive_s for g in sample_world(scheduled(load_world(ballroom.source),
-                                                                  (0.0, 480.0), None), 5).guests]  # fmt: skip
+    again = scheduled(load_world(ballroom.source), (0.0, 480.0), None)
+    assert first == [g.arrive_s for g in sample_world(again, 5).guests]
     assert first != [g.arrive_s for g in sample_world(timed, 6).guests]
     assert all(g.leave_s == math.inf for g in sample_world(timed, 5).guests)
 

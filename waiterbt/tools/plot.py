@@ -12,9 +12,11 @@ Panels, top to bottom, on one time axis:
 
 and below, the map: the path (odometry, and ground truth when the trace has it) over the
 world -- walls, boxes, tables, goals, keep-out zones (from the mission), guests where they
-start and, with a guests file (``waiterbt run --plot`` writes one in simulation), the
-guests' paths -- the robot's disc at each e-stop, a legend for all of it, the start drawn
-so that it stays visible when the run ends where it began.
+start (an outline for those who come late or leave early) and, with a guests file
+(``waiterbt run --plot`` writes one in simulation), the guests' paths (with gaps while a
+guest is not in the room: its place is NaN there) -- the robot's disc at each e-stop, a
+legend for all of it, the start drawn so that it stays visible when the run ends where it
+began.
 
 Needs matplotlib (``pip install 'waiterbt[plot]'``).
 """
@@ -355,7 +357,12 @@ def draw_world(ax: Any, world: Any) -> list[Any]:
             kinds.add("table")
     for guest in world.guests:
         gx, gy = guest.start
-        ax.add_patch(Circle((gx - sx, gy - sy), guest.radius, color="tab:pink", alpha=0.5))
+        if guest.scheduled:  # there only part of the time: an outline
+            ax.add_patch(
+                Circle((gx - sx, gy - sy), guest.radius, fill=False, ec="tab:pink", ls="--")
+            )
+        else:
+            ax.add_patch(Circle((gx - sx, gy - sy), guest.radius, color="tab:pink", alpha=0.5))
     for gx, gy in world.goals:
         ax.plot(gx - sx, gy - sy, marker="*", color="gold", ms=12, mec="k")
     handles: list[Any] = []
@@ -365,8 +372,11 @@ def draw_world(ax: Any, world: Any) -> list[Any]:
         handles.append(Patch(color="0.65", alpha=0.8, label="box, bar"))
     if "black" in kinds:
         handles.append(Patch(color="0.1", alpha=0.8, label="black (IR-invisible)"))
-    if world.guests:
+    if any(not g.scheduled for g in world.guests):
         handles.append(Patch(color="tab:pink", alpha=0.5, label="guest (at the start)"))
+    if any(g.scheduled for g in world.guests):
+        label = "guest coming late or leaving (where it appears)"
+        handles.append(Patch(fill=False, ec="tab:pink", ls="--", label=label))
     if world.goals:
         handles.append(
             Line2D([], [], marker="*", color="gold", mec="k", ms=12, ls="", label="goal")
