@@ -259,3 +259,41 @@ def test_only_present_guests_are_in_reach():
     run(driver, 2.0)
     driver.notice(["serve"])
     assert driver.truth().events == ["offer 1", "drink taken"]
+
+
+# --- the shipped reception and the plot -------------------------------------------------------
+def test_reception_brings_its_guests_over_the_first_eight_minutes_and_some_leave():
+    reception = load_world(WORLDS / "reception.yaml")
+    root = WORLDS.parents[1]  # missions/worlds is the package's data folder
+    assert (root / "waiterbt" / "data" / "worlds" / "reception.yaml").is_file()
+    assert WORLDS.resolve() == (root / "waiterbt" / "data" / "worlds").resolve()
+    for seed in range(8):
+        guests = sample_world(reception, seed).guests
+        assert 17 <= len(guests) <= 30
+        assert all(0.0 <= g.arrive_s <= 480.0 for g in guests)
+        leaving = [g for g in guests if g.leave_s < math.inf]
+        assert 3 <= len(leaving) <= 6
+        assert all(g.arrive_s <= 240.0 and 120.0 <= g.leave_s - g.arrive_s <= 300.0
+                   for g in leaving)  # fmt: skip
+        assert max(g.arrive_s for g in guests) > 240.0  # some come in the second half
+
+
+def test_the_plot_draws_a_late_guest_as_an_outline():
+    pytest.importorskip("matplotlib")
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from waiterbt.tools.plot import draw_world
+
+    fig, ax = plt.subplots()
+    here, late = GuestSpec("stand", (3.0, 3.0)), GuestSpec("stand", (5.0, 3.0), arrive_s=9.0)
+    labels = [h.get_label() for h in draw_world(ax, room(here, late))]
+    assert "guest (at the start)" in labels
+    assert "guest coming late or leaving (where it appears)" in labels
+    circles = {p.center: p for p in ax.patches}
+    assert circles[(1.0, -2.0)].get_fill() and not circles[(3.0, -2.0)].get_fill()
+    labels = [h.get_label() for h in draw_world(ax, room(late))]
+    assert "guest (at the start)" not in labels
+    plt.close(fig)
