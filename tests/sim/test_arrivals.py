@@ -292,7 +292,9 @@ def test_the_plot_draws_a_late_guest_as_an_outline():
     labels = [h.get_label() for h in draw_world(ax, room(here, late))]
     assert "guest (at the start)" in labels
     assert "guest coming late or leaving (where it appears)" in labels
-    circles = {p.center: p for p in ax.patches}
+    from matplotlib.patches import Circle
+
+    circles = {p.center: p for p in ax.patches if isinstance(p, Circle)}
     assert circles[(1.0, -2.0)].get_fill() and not circles[(3.0, -2.0)].get_fill()
     labels = [h.get_label() for h in draw_world(ax, room(late))]
     assert "guest (at the start)" not in labels
