@@ -20,6 +20,13 @@ def test_every_shipped_world_and_robot_validates_ok(path, capsys):
     assert out == f"{path}: ok ({kind})\n" and err == ""
 
 
+def test_a_world_with_a_block_robot_section_validates_as_a_world(tmp_path, capsys):
+    path = tmp_path / "w.yaml"
+    path.write_text("room: {width: 4, height: 4}\nrobot:\n  start: [1, 1]\n")
+    assert main(["validate", str(path)]) == 0
+    assert capsys.readouterr().out == f"{path}: ok (world)\n"
+
+
 def test_an_include_only_library_validates_as_a_library(capsys):
     path = MISSIONS / "lib" / "legs.yaml"
     assert main(["validate", str(path)]) == 0

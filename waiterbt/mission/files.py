@@ -73,7 +73,7 @@ def peek_kind(path: str | Path) -> str | None:
     if keys and not text.lstrip().startswith(("{", "[", "-")):
         if keys.keys() & {"mission", "tree"}:
             return "mission"
-        robot = keys.get("robot", "").strip()
+        robot = (keys.get("robot") or "").strip()  # "robot:" alone opens a block
         if robot and not robot.startswith(("{", "#")) and not keys.keys() & _WORLD_KEYS:
             return "robot"  # robot: NAME -- a world's robot: is a mapping
         if keys.keys() & _WORLD_KEYS:
