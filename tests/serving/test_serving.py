@@ -56,9 +56,13 @@ def test_tray_runs_out_and_is_refilled_with_per_glass_slosh():
     s.slosh(0.3)
     s.serve(1.0, [0])
     s.slosh(0.5)
-    assert s.serve(2.0, [1, 2]) == ["offer 2", "drink taken"]  # one glass left for two
+    # one glass left for two: the nearer guest (1) takes it, the other (2) is offered none
+    assert s.serve(2.0, [1, 2]) == ["offer 1", "drink taken"]
     assert s.glasses == 0
-    assert s.serve(3.0, [2]) == ["offer 1"]  # an empty tray offers nothing to take
+    assert s.serve(3.0, [2]) == ["serve with an empty tray"]  # nothing to offer: no offer
+    m = s.metrics(3.0)
+    assert (m["offers"], m["guests_offered"], m["empty_tray_serves"]) == (2, 2, 1)
+    assert m["longest_wait_s"] == pytest.approx(3.0)  # guest 2's wait did not end
     assert s.restock() == 2 and s.glasses == 2
     s.slosh(0.1)
     m = s.metrics(10.0)

@@ -12,9 +12,10 @@ The ``serve`` node emits a ``serve`` event when it starts; the simulator hands i
   robot's last heading of travel (the way it came in to dock). Before the robot has moved
   at all, every bearing counts.
 
-Otherwise the serve is a **wasted dock**. Every guest within reach in front is offered a
-drink; in order of distance, each takes one with the probability of its ``thirst`` (world
-files, ``docs/worlds.md``) while the tray has glasses. A **wait** is the time a guest spends
+Otherwise the serve is a **wasted dock**. In order of distance, every guest within reach in
+front is offered a drink while the tray has one, and takes it with the probability of its
+``thirst`` (world files, ``docs/worlds.md``); a serve to guests in reach with an empty tray
+offers nothing and is no offer (``empty_tray_serves``). A **wait** is the time a guest spends
 in the room without an offer: from its arrival (the start of the run for a guest there from
 the start) or its last offer to its next offer, its departure or the end of the run;
 ``longest_wait_s`` is the longest of them all. Only guests present can be in reach (the
@@ -67,6 +68,7 @@ class Serving:
         self.offers = 0
         self.drinks = 0
         self.wasted = 0
+        self.empty = 0  # serves with guests in reach but no glass on the tray
         self.restocks = 0
         self.offered: set[int] = set()
         #: comings and goings are followed (else everyone is there from start to end)
@@ -112,24 +114,29 @@ class Serving:
         if not guests:
             self.wasted += 1
             return ["wasted dock"]
+        if self.glasses is not None and self.glasses <= 0:
+            self.empty += 1  # nothing to offer: not an offer, and no guest's wait ends
+            return ["serve with an empty tray"]
         self.offers += 1
-        events = [f"offer {len(guests)}"]
+        events: list[str] = []
+        offered = 0
         for g in guests:
+            if self.glasses is not None and self.glasses <= 0:
+                break  # the last glass went to a nearer guest: the others were not offered one
+            offered += 1
             last = self._last_offer[g]
             if last is None:  # not in the room: in_reach never returns such a guest
                 raise ValueError(f"guest {g} was offered a drink while not in the room")
             self._longest_closed = max(self._longest_closed, t_s - last)
             self._last_offer[g] = t_s
             self.offered.add(g)
-            if self.glasses is not None and self.glasses <= 0:
-                continue
             if self.rng.random() < self.thirst[g]:
                 self.drinks += 1
                 events.append("drink taken")
                 if self.glasses is not None:
                     self.glasses -= 1
                     self.delivered_peaks.append(self._carried.pop(0))
-        return events
+        return [f"offer {offered}", *events]
 
     def arrive(self, g: int, t_s: float) -> None:
         """Guest ``g`` came into the room at ``t_s``: its wait begins."""
@@ -192,6 +199,7 @@ class Serving:
         if self.capacity is not None:
             peaks = self.delivered_peaks + self._carried
             out["tray_glasses"] = self.glasses
+            out["empty_tray_serves"] = self.empty
             out["restocks"] = self.restocks
             out["glass_slosh_peak_ratio"] = round(max(peaks), 6) if peaks else None
             out["delivered_slosh_peak_ratios"] = [round(p, 6) for p in self.delivered_peaks]
