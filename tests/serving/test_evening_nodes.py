@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 from pathlib import Path
 
+import pytest
+
 ROBOT = Path(__file__).resolve().parents[2] / "robots" / "esther_tray.yaml"
 
 ROOM = """\
@@ -135,3 +137,19 @@ def test_seek_guest_covers_the_whole_room_when_nobody_is_there(run, tmp_path):
     unseen = set(cells) - seen
     assert all(math.dist(c, (3, 4.5)) < 1.2 or c[0] > 4.9 for c in unseen), unseen
     assert len(seen) >= 30
+
+
+def test_map_nodes_without_a_map_are_errors_at_the_node(tmp_path):
+    from waiterbt.core.errors import InvalidFile
+    from waiterbt.mission import load_mission
+
+    path = tmp_path / "nomap.yaml"
+    path.write_text(
+        "mission: t\nlimits: {speed: 0.3, accel: 0.3, jerk: 0.5}\ntree:\n"
+        "  sequence: [seek_guest, dock, guest_ahead]\n"
+    )
+    with pytest.raises(InvalidFile) as info:
+        load_mission(path)
+    lines = str(info.value).splitlines()
+    assert any(line.startswith(f"{path}:4:14: error: 'Seek Guest' needs a map") for line in lines)
+    assert any(line.startswith(f"{path}:4:32: error: 'Guest Ahead' needs a map") for line in lines)

@@ -8,6 +8,7 @@
   the robot's max speed.
 - An ``estop_guard`` only protects when it is re-checked every tick: first in a reactive
   ``selector`` (a warning otherwise).
+- ``navigate``, ``seek_guest`` and ``guest_ahead`` need a map (a ``world:`` or ``map:``).
 - Every place a ``navigate`` names must exist in the robot's map (the mission's ``map:``
   or ``world:`` file) and be reachable from the robot's start; every point must be free
   (:func:`check_navigation`, ``docs/navigation.md``).
@@ -137,17 +138,20 @@ def _placement(tree: NodeSpec, diags: Diagnostics) -> None:
 
 #: node types whose ``to`` names a place of the map
 PLACE_NODES = ("navigate",)
+#: node types that need the robot's map (and the nav extra)
+MAP_NODES = ("navigate", "seek_guest", "guest_ahead")
 
 
 def check_navigation(
     tree: NodeSpec, map_path: Path | None, robot: RobotProfile, diags: Diagnostics
 ) -> None:
-    """Report unknown and unreachable places of every ``navigate`` in ``tree``."""
-    nodes = [n for n in tree.walk() if n.type in PLACE_NODES]
-    if not nodes:
+    """Report map-using nodes without a map, and unknown and unreachable places of every
+    ``navigate`` in ``tree``."""
+    users = [n for n in tree.walk() if n.type in MAP_NODES]
+    if not users:
         return
     if map_path is None:
-        for node in nodes:
+        for node in users:
             diags.error(
                 node.mark,
                 f"'{node.name}' needs a map",
@@ -158,10 +162,13 @@ def check_navigation(
         import networkx  # noqa: F401 - the nav extra
         import shapely  # noqa: F401
     except ImportError:
-        for node in nodes:
+        for node in users:
             diags.error(
                 node.mark, f"'{node.name}' needs the nav extra", "pip install 'waiterbt[nav]'"
             )
+        return
+    nodes = [n for n in users if n.type in PLACE_NODES]
+    if not nodes:
         return
     from waiterbt.nav.goals import goal_candidates
     from waiterbt.nav.planner import PathPlanner
