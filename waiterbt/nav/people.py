@@ -134,22 +134,31 @@ def first_leg_clear(
     return free >= need_m  # False for NaN too
 
 
+#: hemmed in with no way clear for CLEAR_START_M: a shuffle of at most SHUFFLE_M (m) towards
+#: the clearest way, keeping this much (m) clear ahead -- above the usual e-stop range, 0.3 m
+SHUFFLE_CLEAR_M = 0.35
+SHUFFLE_M = 0.1
+
+
 def escape_path(
     corridor: Corridor, planner: PathPlanner, ranges: Sequence[float], here: Vec
 ) -> list[Vec] | None:
     """Hemmed in (no path starts clear): a short step (up to 0.3 m) in the clearest of 16
     directions whose corridor is clear for more than ``CLEAR_START_M`` and whose end the map
-    leaves free; None if there is no such direction (wait, and look again)."""
-    best, best_free = None, CLEAR_START_M
-    for k in range(16):
-        a = 2 * math.pi * k / 16
-        free = corridor.clearance(ranges, math.cos(a), math.sin(a))
-        if free == free and free > best_free:  # NaN: unknown, never chosen
-            step = min(0.3, free - CLEAR_START_M + 0.1)
-            end = (here[0] + step * math.cos(a), here[1] + step * math.sin(a))
-            if planner.sees(here, end) or not planner.is_free(here):
-                best, best_free = (a, step), free
-    if best is None:
-        return None
-    a, step = best
-    return [here, (here[0] + step * math.cos(a), here[1] + step * math.sin(a))]
+    leaves free; failing that, a shuffle of up to 0.1 m where the corridor is clear for more
+    than 0.35 m (the guests round the robot move, and a new place may open a way); None if
+    there is not even that (wait, and look again)."""
+    for need, longest in ((CLEAR_START_M, 0.3), (SHUFFLE_CLEAR_M, SHUFFLE_M)):
+        best, best_free = None, need
+        for k in range(16):
+            a = 2 * math.pi * k / 16
+            free = corridor.clearance(ranges, math.cos(a), math.sin(a))
+            if free == free and free > best_free:  # NaN: unknown, never chosen
+                step = min(longest, free - need + 0.1 if longest > SHUFFLE_M else free - need)
+                end = (here[0] + step * math.cos(a), here[1] + step * math.sin(a))
+                if planner.sees(here, end) or not planner.is_free(here):
+                    best, best_free = (a, step), free
+        if best is not None:
+            a, step = best
+            return [here, (here[0] + step * math.cos(a), here[1] + step * math.sin(a))]
+    return None
