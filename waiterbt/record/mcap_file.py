@@ -19,13 +19,16 @@ Chunks are not compressed (the ``mcap`` CLI's ``mcap compress`` does it afterwar
 
 from __future__ import annotations
 
+import bisect
 import struct
 import time
 import zlib
 from array import array
+from collections.abc import Callable
 from pathlib import Path
-from typing import BinaryIO
+from typing import Any, BinaryIO
 
+import numpy as np
 from mcap.data_stream import RecordBuilder
 from mcap.opcode import Opcode
 from mcap.records import (
@@ -41,6 +44,8 @@ from mcap.records import (
     SummaryOffset,
 )
 from mcap.writer import LIBRARY_IDENTIFIER
+
+from waiterbt.record.ros2msg import RecordTemplate
 
 MAGIC = b"\x89MCAP0\r\n"
 _MESSAGE = struct.Struct("<BQHIQQ")  # opcode, record length, channel, sequence, log, publish
@@ -69,8 +74,14 @@ class McapStream:
         self._schemas: list[Schema] = []
         self._channels: list[Channel] = []
         self._counts: list[int] = [0]  # per channel id (ids from 1)
+        #: the open chunk's records but the groups' (:meth:`group`), as they came
         self._chunk = bytearray()
         self._index: list[array[int]] = [array("Q")]  # per channel id: time, offset, ...
+        #: the open chunk's group records, in order: place in ``_chunk`` * 256 + group
+        self._inserts = array("q")
+        #: bytes in the open chunk, the groups' records included
+        self._size = [0]
+        self._groups: list[_Group] = []
         self._chunk_start = -1
         self._chunk_end = 0
         self._start_time = -1
@@ -131,31 +142,45 @@ class McapStream:
             Opcode.MESSAGE, _MESSAGE_FIXED + len(data), channel_id, 0, log_time, log_time
         )
         chunk += data
-        if len(chunk) >= self.chunk_size:
+        self._size[0] += _MESSAGE_FIXED + 9 + len(data)
+        if self._size[0] >= self.chunk_size:
             self._finish_chunk()
 
-    def records(self, log_time: int, data: bytes, offsets: list[tuple[int, int]]) -> None:
-        """Append ready-made message records of one time (from
-        :func:`~waiterbt.record.ros2msg.record_group`): ``offsets`` are each record's
-        (channel id, offset in ``data``)."""
-        if log_time > self._chunk_end:
-            self._chunk_end = log_time
-        if self._chunk_start < 0 or log_time < self._chunk_start:
-            self._chunk_start = log_time
-        chunk = self._chunk
-        base = len(chunk)
-        index = self._index
-        for channel_id, offset in offsets:
-            ids = index[channel_id]
-            ids.append(log_time)
-            ids.append(base + offset)
-        chunk += data
-        if len(chunk) >= self.chunk_size:
-            self._finish_chunk()
+    def group(self, template: RecordTemplate) -> Callable[..., None]:
+        """``write(t, *values)``: append one time's fixed-shape records (``template``, from
+        :func:`~waiterbt.record.ros2msg.record_template`; ``t`` the log time in ns, then
+        the values of ``template.values`` but ``t``).
+
+        A write packs only the values, one ``struct`` call, and notes the place; the open
+        chunk's records of each group are built from the template in one ``numpy`` step
+        when the chunk is written (the bytes are those of one encoder per write: see
+        :func:`~waiterbt.record.ros2msg.record_group`), in the order they came."""
+        if len(self._groups) >= 256:
+            raise ValueError("at most 256 record groups")
+        group = _Group(template, len(self._groups))
+        self._groups.append(group)
+        pack, rows, times, inserts = template.values.pack, group.rows, group.times, self._inserts
+        chunk, size, limit, gid, step = (
+            self._chunk,
+            self._size,
+            self.chunk_size,
+            group.id,
+            group.size,
+        )
+
+        def write(t: int, *values: Any) -> None:
+            rows.extend(pack(t, *values))
+            times.append(t)
+            inserts.append(len(chunk) << 8 | gid)
+            size[0] += step
+            if size[0] >= limit:
+                self._finish_chunk()
+
+        return write
 
     def tick(self) -> None:
         """Write the open chunk if it is ``flush_s`` wall seconds old (call now and then)."""
-        if self._chunk and time.monotonic() - self._last_flush >= self.flush_s:
+        if self._size[0] and time.monotonic() - self._last_flush >= self.flush_s:
             self._finish_chunk()
 
     # --- the file ----------------------------------------------------------------------------
@@ -165,8 +190,9 @@ class McapStream:
         for record in records:
             record.write(builder)
         data = builder.end()
-        if self._chunk and not prefix:
+        if self._size[0] and not prefix:
             self._chunk += data
+            self._size[0] += len(data)
         else:
             self._raw(prefix + data)
 
@@ -175,17 +201,24 @@ class McapStream:
         self._offset += len(data)
 
     def _finish_chunk(self) -> None:
-        if self._chunk_start < 0:  # no message yet
+        raw = self._chunk
+        times = [g.times for g in self._groups if g.times]
+        if self._chunk_start < 0 and not times:  # no message yet
             return
-        chunk = self._chunk
+        chunk_start, chunk_end = self._chunk_start, self._chunk_end
+        for group_times in times:
+            low, high = _span(group_times)
+            chunk_start = low if chunk_start < 0 else min(chunk_start, low)
+            chunk_end = max(chunk_end, high)
+        chunk, index = self._chunk_records()
         size = len(chunk)
         # a Chunk record (mcap.records.Chunk), uncompressed: its head, then the records as
         # they are, without copying them
         head = _CHUNK_HEAD.pack(
             Opcode.CHUNK,
             _CHUNK_FIXED + size,
-            self._chunk_start,
-            self._chunk_end,
+            chunk_start,
+            chunk_end,
             size,
             zlib.crc32(chunk),
             0,
@@ -198,10 +231,10 @@ class McapStream:
         parts: list[bytes] = []
         offsets: dict[int, int] = {}
         at = index_start
-        for channel_id, records in enumerate(self._index):
-            if not records:
-                continue
+        for channel_id, records in enumerate(index):
             n = len(records) // 2
+            if not n:
+                continue
             self._counts[channel_id] += n
             # a MessageIndex record (mcap.records.MessageIndex): (log time, offset) pairs
             record = _INDEX_HEAD.pack(Opcode.MESSAGE_INDEX, 6 + 16 * n, channel_id, 16 * n)
@@ -212,8 +245,8 @@ class McapStream:
         self._raw(index_data)
         self._chunk_indexes.append(
             ChunkIndex(
-                message_start_time=self._chunk_start,
-                message_end_time=self._chunk_end,
+                message_start_time=chunk_start,
+                message_end_time=chunk_end,
                 chunk_start_offset=chunk_offset,
                 chunk_length=len(head) + size,
                 message_index_offsets=offsets,
@@ -224,15 +257,76 @@ class McapStream:
             )
         )
         if self._start_time < 0:
-            self._start_time = self._chunk_start
-        self._start_time = min(self._start_time, self._chunk_start)
-        self._end_time = max(self._end_time, self._chunk_end)
+            self._start_time = chunk_start
+        self._start_time = min(self._start_time, chunk_start)
+        self._end_time = max(self._end_time, chunk_end)
         self._chunk_count += 1
-        self._chunk = bytearray()
+        # cleared in place: the groups' writers hold these
+        del raw[:]
+        del self._inserts[:]
+        for group in self._groups:
+            group.clear()
+        self._size[0] = 0
         self._index = [array("Q") for _ in self._index]
         self._chunk_start, self._chunk_end = -1, 0
         self._file.flush()
         self._last_flush = time.monotonic()
+
+    def _chunk_records(self) -> tuple[bytes | bytearray, list[Any]]:
+        """The open chunk's records, the groups' put in their places, and each channel's
+        message index ((log time, offset) pairs, as uint64 values)."""
+        raw = self._chunk
+        if not self._inserts:
+            return raw, list(self._index)
+        groups = self._groups
+        codes = np.frombuffer(self._inserts, np.int64)
+        at_raw = codes >> 8  # each group record's place among the other records
+        which = codes & 0xFF
+        sizes = np.array([g.size for g in groups], np.int64)[which]
+        after = np.cumsum(sizes)  # group bytes up to each group record, itself included
+        final = at_raw + (after - sizes)  # each group record's offset in the chunk
+        places = at_raw.tolist()
+        # the chunk: the other records cut where group records go between them
+        blocks = [g.block() for g in groups]
+        rows = [0] * len(groups)
+        pieces: list[bytes | memoryview] = []
+        view = memoryview(raw)
+        last = 0
+        for place, gid, size in zip(places, which.tolist(), sizes.tolist(), strict=True):
+            if place > last:
+                pieces.append(view[last:place])
+                last = place
+            row = rows[gid]
+            rows[gid] = row + size
+            pieces.append(blocks[gid][row : row + size])
+        pieces.append(view[last:])
+        chunk = b"".join(pieces)
+        del pieces, view  # the chunk's buffer is free again
+        index: list[Any] = list(self._index)
+        shared: dict[int, list[np.ndarray]] = {}
+        # the other records move by the group bytes placed before them
+        moved = after.tolist()
+        for channel_id, pairs in enumerate(self._index):
+            for k in range(1, len(pairs), 2):
+                placed = bisect.bisect_right(places, pairs[k])
+                if placed:
+                    pairs[k] += moved[placed - 1]
+            if pairs:
+                shared[channel_id] = [np.frombuffer(pairs, np.uint64)]
+        for group in groups:
+            if group.times:
+                mine = final[which == group.id].astype(np.uint64)
+                for channel_id, pairs_np in group.index(mine):
+                    if channel_id in shared:
+                        shared[channel_id].append(pairs_np)
+                    else:
+                        index[channel_id] = pairs_np
+        for channel_id, parts in shared.items():
+            if len(parts) > 1:  # a channel both in a group and not: in file order
+                pairs_np = np.concatenate(parts).reshape(-1, 2)
+                order = np.argsort(pairs_np[:, 1], kind="stable")
+                index[channel_id] = pairs_np[order].reshape(-1)
+        return chunk, index
 
     def close(self) -> None:
         """Write the last chunk and the summary, and close the file. Safe to call twice."""
@@ -289,3 +383,53 @@ class McapStream:
             summary_start=summary_start, summary_offset_start=offset_start, summary_crc=crc
         ).write(builder)
         self._raw(builder.end() + MAGIC)
+
+
+def _span(times: array[int]) -> tuple[int, int]:
+    """The earliest and the latest of ``times``."""
+    values = np.frombuffer(times, np.uint64)
+    return int(values.min()), int(values.max())
+
+
+class _Group:
+    """One :meth:`McapStream.group`'s writes in the open chunk: the packed values, the times."""
+
+    def __init__(self, template: RecordTemplate, gid: int):
+        self.template = template
+        self.id = gid
+        self.size = len(template.template)
+        self.rows = bytearray()
+        self.times = array("Q")
+        self._template = np.frombuffer(template.template, np.uint8)
+        self._width = template.values.size
+        # the values' bytes as runs: (first byte in a record, in a values row, length)
+        runs: list[list[int]] = []
+        for d, v in zip(template.dst, template.src, strict=True):
+            if runs and runs[-1][0] + runs[-1][2] == d and runs[-1][1] + runs[-1][2] == v:
+                runs[-1][2] += 1
+            else:
+                runs.append([d, v, 1])
+        self._runs = [(slice(d, d + n), slice(v, v + n)) for d, v, n in runs]
+        self._channels = np.array([c for c, _ in template.offsets], np.int64)
+        self._offsets = np.array([o for _, o in template.offsets], np.uint64)
+
+    def block(self) -> memoryview:
+        """The records of every write, one after the other."""
+        n = len(self.times)
+        block = np.empty((n, self.size), np.uint8)
+        block[:] = self._template
+        values = np.frombuffer(self.rows, np.uint8).reshape(n, self._width)
+        for to, of in self._runs:
+            block[:, to] = values[:, of]
+        return block.reshape(-1).data
+
+    def index(self, offsets: np.ndarray) -> list[tuple[int, np.ndarray]]:
+        """Each channel's (log time, offset) pairs, given each write's offset in the chunk."""
+        pairs = np.empty((len(self._offsets), len(offsets), 2), np.uint64)
+        pairs[:, :, 0] = np.frombuffer(self.times, np.uint64)
+        pairs[:, :, 1] = offsets + self._offsets[:, None]
+        return [(int(c), pairs[k].reshape(-1)) for k, c in enumerate(self._channels.tolist())]
+
+    def clear(self) -> None:
+        del self.rows[:]
+        del self.times[:]

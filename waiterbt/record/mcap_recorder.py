@@ -14,11 +14,11 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from waiterbt.core.version import __version__
 from waiterbt.record.mcap_file import McapStream
-from waiterbt.record.ros2msg import Layout, record_group, schema_text
+from waiterbt.record.ros2msg import Layout, record_template, schema_text
 from waiterbt.record.topics import RosTopics
 from waiterbt.runtime.records import TickRecord
 
@@ -37,13 +37,7 @@ class McapSink:
         self.stream.message(channel, log_time_ns, data)
 
     def group(self, messages: Sequence[tuple[int, Layout]]) -> Callable[..., None]:
-        encode, offsets = record_group(messages)
-        records = self.stream.records
-
-        def write(t_ns: int, *values: Any) -> None:
-            records(t_ns, encode(t_ns, *values), offsets)
-
-        return write
+        return self.stream.group(record_template(messages))
 
     def channel(self, topic: str, type_name: str) -> int:
         schema = self._schemas.get(type_name)

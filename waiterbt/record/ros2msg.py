@@ -22,6 +22,7 @@ from __future__ import annotations
 
 import struct
 from collections.abc import Callable, Sequence
+from dataclasses import dataclass
 from typing import Any
 
 #: CDR, little endian (the representation identifier 0x0001, then two option bytes)
@@ -247,6 +248,14 @@ def record_group(
     Returns ``encode(t, <named values>, <each message's values in turn>) -> bytes`` (``t``
     the log and publish time in ns) and each message's (channel id, offset of its record
     in those bytes), for the chunk's message index (``waiterbt/record/mcap_file.py``)."""
+    items, offsets = _record_items(messages)
+    return _compile(items), offsets
+
+
+def _record_items(
+    messages: Sequence[tuple[int, Layout]],
+) -> tuple[list[tuple[str, bool, Any]], list[tuple[int, int]]]:
+    """The items (code, variable?, value or name) of :func:`record_group`'s records."""
     items: list[tuple[str, bool, Any]] = []
     offsets: list[tuple[int, int]] = []
     at = 0
@@ -264,7 +273,67 @@ def record_group(
             *layout._items,
         ]
         at += 1 + 8 + 22 + layout.size
-    return _compile(items), offsets
+    return items, offsets
+
+
+@dataclass(frozen=True)
+class RecordTemplate:
+    """Several fixed-shape messages of one time as MCAP message records, split into what
+    never changes and what does (for :meth:`~waiterbt.record.mcap_file.McapStream.group`).
+
+    ``template`` is the records with every variable field zero; ``values`` packs one
+    time's variable fields, each named one once (``values.pack(t, <named>, <positional>)``,
+    the arguments of :func:`record_group`'s encoder); ``scatter`` says where each packed
+    byte goes: ``template[dst[k]] = row[src[k]]`` gives the very bytes of the encoder.
+    ``offsets`` are each record's (channel id, offset in the records)."""
+
+    template: bytes
+    values: struct.Struct
+    dst: list[int]
+    src: list[int]
+    offsets: list[tuple[int, int]]
+
+
+def record_template(messages: Sequence[tuple[int, Layout]]) -> RecordTemplate:
+    """:func:`record_group`'s records as a template and the places of their values."""
+    items, offsets = _record_items(messages)
+    template = bytearray()
+    named: list[str] = []  # the named values, in order of appearance
+    placed: list[tuple[int, int, str | int]] = []  # (offset in the records, size, value)
+    codes_named: list[str] = []
+    codes_positional: list[str] = []
+    for code, is_var, value in items:
+        size = struct.calcsize("<" + code)
+        if not is_var:
+            template += struct.pack("<" + code, value) if not code.endswith("x") else bytes(size)
+            continue
+        if value is None:
+            placed.append((len(template), size, len(codes_positional)))
+            codes_positional.append(code)
+        else:
+            if value not in named:
+                named.append(value)
+                codes_named.append(code)
+            placed.append((len(template), size, value))
+        template += bytes(size)
+    fmt = "<" + "".join(codes_named + codes_positional)
+    # each value's offset in a packed row: the named ones first, in order of appearance
+    at = 0
+    starts_named: dict[str, int] = {}
+    for name, code in zip(named, codes_named, strict=True):
+        starts_named[name] = at
+        at += struct.calcsize("<" + code)
+    starts_positional = []
+    for code in codes_positional:
+        starts_positional.append(at)
+        at += struct.calcsize("<" + code)
+    dst: list[int] = []
+    src: list[int] = []
+    for offset, size, which in placed:
+        start = starts_named[which] if isinstance(which, str) else starts_positional[which]
+        dst += range(offset, offset + size)
+        src += range(start, start + size)
+    return RecordTemplate(bytes(template), struct.Struct(fmt), dst, src, offsets)
 
 
 def _compile(items: Sequence[tuple[str, bool, Any]]) -> Callable[..., bytes]:

@@ -16,11 +16,13 @@ says where (``trace_capped_at_s``), so a long run never fills the disk.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Protocol
 
+import py_trees
+
 from waiterbt.drivers.base import Truth
+from waiterbt.nodes.run_context import MissionContext
 from waiterbt.robot.perception import Observation
 from waiterbt.runtime.trace import TraceWriter, fmt
 from waiterbt.runtime.transitions import Transition
@@ -30,24 +32,51 @@ from waiterbt.runtime.view import RunView
 MAX_TRACE_ROWS = 1_000_000
 
 
-@dataclass(frozen=True)
 class TickRecord:
-    """One tick as recorders see it.
+    """One tick as recorders see it (valid during the ``tick`` call it is handed to).
 
-    ``node`` is the running leaf's name (``"stop"`` for the ticks that bring the robot to
-    rest after the tree ended), ``cmd`` the commanded body velocity (m/s), ``events`` the
-    tick's events (``estop``, ``dock``, ``collision`` ...), ``transitions`` the status changes
-    of this tick (empty unless the recorder wants them).
+    ``t`` is the mission time (s), ``cmd`` the commanded body velocity (m/s), ``obs`` the
+    tick's observation, ``truth`` the simulator's ground truth (None on hardware),
+    ``events`` the tick's events (``estop``, ``dock``, ``collision`` ...), ``transitions``
+    the status changes of this tick (empty unless the recorder wants them). ``node`` (the
+    running leaf's name, ``"stop"`` for the ticks that bring the robot to rest after the
+    tree ended) and ``direction`` (the blackboard's ``direction``) are read from the run
+    when asked for: most recorders never ask, and the tick pays for them only when one
+    does (``docs/benchmarks.md``, "Recording cost per tick").
     """
 
-    t: float
-    node: str
-    cmd: tuple[float, float]
-    obs: Observation
-    truth: Truth | None
-    events: Sequence[str]
-    direction: Any
-    transitions: Sequence[Transition]
+    __slots__ = ("t", "cmd", "obs", "truth", "events", "transitions", "_tree", "_ctx")
+
+    def __init__(
+        self,
+        t: float,
+        cmd: tuple[float, float],
+        obs: Observation,
+        truth: Truth | None,
+        events: Sequence[str],
+        transitions: Sequence[Transition],
+        tree: py_trees.behaviour.Behaviour | None,
+        ctx: MissionContext,
+    ):
+        self.t = t
+        self.cmd = cmd
+        self.obs = obs
+        self.truth = truth
+        self.events = events
+        self.transitions = transitions
+        self._tree = tree  # None on the stop ticks
+        self._ctx = ctx
+
+    @property
+    def node(self) -> str:
+        """The running leaf's name; ``"stop"`` on the ticks after the tree ended."""
+        tip = self._tree.tip() if self._tree is not None else None
+        return tip.name if tip is not None else "stop"
+
+    @property
+    def direction(self) -> Any:
+        """The blackboard's ``direction`` (``""`` when unset)."""
+        return self._ctx.read("direction", "")
 
 
 class Recorder(Protocol):

@@ -336,16 +336,10 @@ class Run:
         tree: bool,
         transitions: Sequence[Transition],
     ) -> None:
-        tip = self.tree.tip() if tree else None
+        ctx = self.ctx
+        # the running node and the blackboard are read only if a recorder asks (the trace)
         record = TickRecord(
-            t=obs.t,
-            node=tip.name if tip else "stop",
-            cmd=(vx, vy),
-            obs=obs,
-            truth=truth,
-            events=self.ctx.events,
-            direction=self.ctx.read("direction", ""),
-            transitions=transitions,
+            obs.t, (vx, vy), obs, truth, ctx.events, transitions, self.tree if tree else None, ctx
         )
         for recorder in self.recorders:
             recorder.tick(self, record)
