@@ -179,12 +179,10 @@ def room_markers(world: World | None, zones: Sequence[tuple[float, ...]], robot_
     return w.bytes()
 
 
-def _guest_layout(
-    groups: Sequence[tuple[float, int]], origin: tuple[float, float]
-) -> Callable[..., bytes]:
-    """``encode(sec, nsec, points, ...)``: one SPHERE_LIST per guest radius, its
-    points (the bytes of an (n, 3) float64 array) in the start frame (the marker's pose is
-    the start's place in the map)."""
+def _guest_layout(groups: Sequence[tuple[float, int]], origin: tuple[float, float]) -> Layout:
+    """The guests' MarkerArray, values ``sec, nsec, points, ...``: one SPHERE_LIST per guest
+    radius, its points (the bytes of an (n, 3) float64 array) in the start frame (the
+    marker's pose is the start's place in the map)."""
     layout = Layout().count(len(groups))
     for i, (radius, n) in enumerate(groups):
         d = 2 * radius
@@ -194,7 +192,7 @@ def _guest_layout(
         layout.blob(24 * n)
         layout.count(0).string("").const("iI", 0, 0).string("").string("").count(0)
         layout.count(0).string("").string("").string("").count(0).const("?", False)
-    return layout.compile()
+    return layout
 
 
 class RosTopics:
@@ -293,8 +291,16 @@ class RosTopics:
             self.guest_groups: list[np.ndarray | None] = [np.array(ks) for ks in radii.values()]
             if len(radii) == 1:
                 self.guest_groups = [None]
-            self.enc_guests = (
-                _guest_layout([(r, len(ks)) for r, ks in radii.items()], self.origin)
+            # the guests: a fixed-shape message (their number never changes in a run)
+            self.write_guests = (
+                self.sink.group(
+                    [
+                        (
+                            self.c_world,
+                            _guest_layout([(r, len(k)) for r, k in radii.items()], self.origin),
+                        )
+                    ]
+                )
                 if len(guests)
                 else None
             )
@@ -337,11 +343,14 @@ class RosTopics:
         """The guests, and once a second the room."""
         if self._ticks % self.room_every == 0:
             self.sink.message(self.c_world, t_ns, self.room)
-        if self.enc_guests is not None:
+        if self.write_guests is not None:
             # rows (x, y, radius): a sphere of the guest's size standing on the floor
             guests = self.driver.guests()
-            blobs = [(guests if g is None else guests[g]).tobytes() for g in self.guest_groups]
-            self.sink.message(self.c_world, t_ns, self.enc_guests(sec, nsec, *blobs))
+            groups = self.guest_groups
+            if groups[0] is None:  # one size: the rows as they are
+                self.write_guests(t_ns, sec, nsec, guests.tobytes())
+            else:
+                self.write_guests(t_ns, sec, nsec, *(guests[g].tobytes() for g in groups))
 
     def _log(self, t_ns: int, record: TickRecord) -> None:
         w = CdrWriter().time(t_ns).u32(len(record.transitions))
