@@ -12,17 +12,25 @@ not count, though sharing a core still slows it) per tick, in microseconds:
 - ``--timeline``: the Chrome trace;
 - ``--record --timeline``: both.
 
-The "extra" column is the difference to ``off``; "in the recorder" is the time spent inside
-the recorders' ``tick`` calls alone (measured around each call, in the same runs), which
-leaves out what the runner does for any recorder (the tick record, the transitions) and is
-less disturbed by other jobs. The target for ``--record`` is at most 30 µs per tick.
+The "extra" column is the difference to ``off``: all that recording costs a tick, the
+runner's part (the tick record, the node transitions) and the writing of the files (the
+kernel's work included) as well as the recorders' own. "in the recorder" is the time
+inside the recorders' ``tick`` calls alone, measured around each call in runs of their own
+(the clock calls around each tick would inflate the totals), and is less disturbed by
+other jobs. The target for ``--record`` is at most 30 µs per tick. The load average is
+printed before and after: figures taken at a load above 1 on this 2-core machine are
+inflated, the "off" run's too. ``bench/record_icount.py`` counts instructions instead,
+which no other job disturbs.
 
     PYTHONPATH=. python bench/record_cost.py [--ticks 4000] [--rounds 5]
+
+It takes about 15 s a round.
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 import tempfile
 import time
@@ -62,8 +70,9 @@ class Timed:
         self.inner.close(run)
 
 
-def time_run(config: str, ticks: int, tmp: str) -> tuple[float, float, int]:
-    """CPU seconds per tick of one run and of its recorders, and the bytes it recorded."""
+def time_run(config: str, ticks: int, tmp: str, timed_calls: bool) -> tuple[float, float, int]:
+    """CPU seconds per tick of one run and (``timed_calls``) of its recorders' ``tick``
+    calls, and the bytes it recorded."""
     mission = load_mission(COCKTAIL)
     recorders: list[Recorder] = []
     files = []
@@ -76,8 +85,8 @@ def time_run(config: str, ticks: int, tmp: str) -> tuple[float, float, int]:
     if config == "--trace":
         files.append(Path(tmp) / "run.csv")
         recorders.append(CsvTrace(files[-1]))
-    timed = [Timed(r) for r in recorders]
-    options = RunOptions(duration_s=ticks / mission.tick_hz, recorders=timed)
+    timed = [Timed(r) for r in recorders] if timed_calls else []
+    options = RunOptions(duration_s=ticks / mission.tick_hz, recorders=timed or recorders)
     run = Run(mission, options)
     start = time.process_time()
     run.execute()
@@ -94,14 +103,21 @@ def main(argv: list[str] | None = None) -> int:
     best = {c: float("inf") for c in CONFIGS}
     inside = {c: float("inf") for c in CONFIGS}
     size = dict.fromkeys(CONFIGS, 0)
+    load_before = os.getloadavg()
     with tempfile.TemporaryDirectory() as tmp:
         for _ in range(args.rounds):
             for config in CONFIGS:
-                per_tick, in_recorders, size[config] = time_run(config, args.ticks, tmp)
+                per_tick, _, size[config] = time_run(config, args.ticks, tmp, False)
                 best[config] = min(best[config], per_tick)
+            for config in CONFIGS[1:]:
+                _, in_recorders, _ = time_run(config, args.ticks, tmp, True)
                 inside[config] = min(inside[config], in_recorders)
+    load_after = os.getloadavg()
     print(machine_line())
-    print(f"cocktail on the simulator, {args.ticks} ticks, best of {args.rounds} rounds")
+    print(
+        f"cocktail on the simulator, {args.ticks} ticks, best of {args.rounds} rounds; "
+        f"load average {load_before[0]:.2f} before, {load_after[0]:.2f} after"
+    )
     print("| recording | µs/tick | extra µs/tick | in the recorder µs/tick | bytes/tick |")
     print("|---|---|---|---|---|")
     for config in CONFIGS:

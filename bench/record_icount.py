@@ -6,8 +6,10 @@ configuration of ``bench/record_cost.py`` runs the cocktail on the simulator thr
 real runner under ``valgrind --tool=callgrind`` twice, for ``--ticks`` A and B ticks; the
 difference of the two counts over ``B - A`` ticks is the instructions per tick, with the
 start-up (imports, loading the mission, opening and closing the files) cancelled out.
-Python's hash seed is fixed (``PYTHONHASHSEED=0``) and the recording's epoch too, so a
-count repeats to a few hundred instructions a tick. Only user-space instructions are
+Python's hash seed is fixed (``PYTHONHASHSEED=0``) and the recording's epoch too, and every
+configuration is run once first (so no counted run compiles a module: a source file changed
+since its ``.pyc`` costs millions of instructions to compile), so a count repeats to a few
+hundred instructions a tick. Only user-space instructions are
 counted: the kernel's work of writing the files is not (CPU time counts it).
 
     PYTHONPATH=. python bench/record_icount.py [--ticks 200 1200] [--jobs 1]
@@ -37,7 +39,8 @@ EPOCH_NS = 10**18
 
 
 def child(config: str, ticks: int) -> None:
-    """One run of ``config`` for ``ticks`` ticks (what valgrind counts)."""
+    """One run of ``config`` (``record+timeline`` for ``--record --timeline``) for ``ticks``
+    ticks: what valgrind counts."""
     sys.path.insert(0, str(ROOT))
     from waiterbt.mission import load_mission
     from waiterbt.record.mcap_recorder import McapRecorder
@@ -48,11 +51,11 @@ def child(config: str, ticks: int) -> None:
     mission = load_mission(COCKTAIL)
     with tempfile.TemporaryDirectory() as tmp:
         recorders: list[Recorder] = []
-        if "--record" in config:
+        if "record" in config:
             recorders.append(McapRecorder(Path(tmp) / "run.mcap", epoch_ns=EPOCH_NS))
-        if "--timeline" in config:
+        if "timeline" in config:
             recorders.append(TimelineRecorder(Path(tmp) / "run.json"))
-        if config == "--trace":
+        if config == "trace":
             recorders.append(CsvTrace(Path(tmp) / "run.csv"))
         options = RunOptions(duration_s=ticks / mission.tick_hz, recorders=recorders)
         Run(mission, options).execute()
@@ -60,10 +63,16 @@ def child(config: str, ticks: int) -> None:
 
 def count(config: str, ticks: int) -> int:
     """The instructions callgrind counts for one child run."""
-    env = {**os.environ, "PYTHONHASHSEED": "0", "PYTHONPATH": str(ROOT)}
+    # one BLAS thread: no worker spinning while it waits, counted or not from run to run
+    env = {
+        **os.environ,
+        "PYTHONHASHSEED": "0",
+        "PYTHONPATH": str(ROOT),
+        "OPENBLAS_NUM_THREADS": "1",
+    }
     out = subprocess.run(
         ["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", sys.executable]
-        + [__file__, "--child", config, str(ticks)],
+        + [__file__, "--child", config.replace("--", "").replace(" ", "+") or "off", str(ticks)],
         env=env,
         capture_output=True,
         text=True,
@@ -89,6 +98,8 @@ def main(argv: list[str] | None = None) -> int:
         raise SystemExit("record_icount: valgrind is not installed")
     configs = args.configs.split(",")
     a, b = args.ticks
+    for config in configs:  # compile every module first: no run counts Python's compiler
+        child(config.replace("--", "").replace(" ", "+") or "off", 2)
     jobs = [(c, n) for c in configs for n in (a, b)]
     with ThreadPoolExecutor(max_workers=args.jobs) as pool:
         counts = dict(zip(jobs, pool.map(lambda job: count(*job), jobs), strict=True))
