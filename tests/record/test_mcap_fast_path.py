@@ -182,3 +182,62 @@ def test_a_template_gives_the_encoders_bytes():
     got[template.dst] = row[template.src]
     assert got.tobytes() == want
     assert template.template != want  # the values are not in the template
+
+
+def _types_of(schema_name: str, text: str) -> dict[str, Any]:
+    """rosbags' own parse of a ``ros2msg`` schema: the type, then each ``MSG:`` section."""
+    typesys = pytest.importorskip("rosbags.typesys")
+    sections = text.split("=" * 80 + "\n")
+    types = dict(typesys.get_types_from_msg(sections[0], schema_name))
+    for section in sections[1:]:
+        head, _, body = section.partition("\n")
+        assert head.startswith("MSG: ")
+        package, name = head[len("MSG: ") :].split("/")
+        types.update(typesys.get_types_from_msg(body, f"{package}/msg/{name}"))
+    return types
+
+
+def _same(ours: Any, theirs: Any, where: str) -> None:
+    """rosbags' message ``ours`` equals mcap_ros2's ``theirs``, field by field."""
+    import dataclasses
+    import math
+
+    np = pytest.importorskip("numpy")
+    if dataclasses.is_dataclass(ours):
+        for f in dataclasses.fields(ours):
+            if f.name.startswith("__") or f.name.isupper():  # the type's name, constants
+                continue
+            _same(getattr(ours, f.name), getattr(theirs, f.name), f"{where}.{f.name}")
+    elif isinstance(ours, (list, np.ndarray)):
+        assert len(ours) == len(theirs), where
+        for k, (a, b) in enumerate(zip(list(ours), list(theirs), strict=True)):
+            _same(a.item() if isinstance(a, np.generic) else a, b, f"{where}[{k}]")
+    elif isinstance(ours, float) and math.isnan(ours):
+        assert math.isnan(theirs), where
+    else:
+        assert ours == theirs, where
+
+
+def test_a_second_reader_rosbags_decodes_the_same(both):
+    """rosbags parses each channel's schema text in the file with its own .msg parser and
+    decodes the CDR itself: a few messages of every topic equal what mcap_ros2 decodes."""
+    typesys = pytest.importorskip("rosbags.typesys")
+    fast, _plain, _ticks = both
+    factory = mcap_ros2_decoder.DecoderFactory()
+    store = typesys.get_typestore(typesys.Stores.EMPTY)
+    picked: dict[str, list[tuple[Any, bytes]]] = defaultdict(list)
+    with fast.open("rb") as f:
+        for schema, channel, message in mcap_reader.make_reader(f).iter_messages():
+            picked[channel.topic].append((schema, bytes(message.data)))
+    assert len(picked) == 18
+    registered: set[str] = set()
+    for topic, messages in picked.items():
+        schema = messages[0][0]
+        if schema.name not in registered:
+            store.register(_types_of(schema.name, schema.data.decode()))
+            registered.add(schema.name)
+        decode = factory.decoder_for("cdr", schema)
+        n = len(messages)
+        for k in sorted({0, n // 3, n // 2, n - 1}):
+            data = messages[k][1]
+            _same(store.deserialize_cdr(data, schema.name), decode(data), f"{topic}[{k}]")
