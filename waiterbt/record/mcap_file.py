@@ -169,7 +169,8 @@ class McapStream:
         )
 
         def write(t: int, *values: Any) -> None:
-            rows.extend(pack(t, *values))
+            nonlocal rows
+            rows += pack(t, *values)  # in place: one method call less than extend()
             times.append(t)
             inserts.append(len(chunk) << 8 | gid)
             size[0] += step
