@@ -20,6 +20,7 @@ It takes about a minute and a half per run (valgrind runs Python some 50 times s
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import re
 import shutil
@@ -42,11 +43,21 @@ def child(config: str, ticks: int) -> None:
     """One run of ``config`` (``record+timeline`` for ``--record --timeline``) for ``ticks``
     ticks: what valgrind counts."""
     sys.path.insert(0, str(ROOT))
+    import waiterbt.runtime.runner as runner
     from waiterbt.mission import load_mission
+    from waiterbt.record.mcap_file import McapStream
     from waiterbt.record.mcap_recorder import McapRecorder
     from waiterbt.record.timeline import TimelineRecorder
     from waiterbt.runtime.records import CsvTrace, Recorder
     from waiterbt.runtime.runner import Run, RunOptions
+
+    # nothing done by the wall clock: under valgrind a wall second is a few ticks, not the
+    # fifty thousand of a real run, and the summary rewritten each wall second or a chunk
+    # written each wall second would be counted many times over
+    runner.PROGRESS_PERIOD_S = math.inf
+    defaults = McapStream.__init__.__defaults__
+    assert defaults is not None and defaults[-1] in (1.0, math.inf)  # flush_s
+    McapStream.__init__.__defaults__ = (*defaults[:-1], math.inf)
 
     mission = load_mission(COCKTAIL)
     with tempfile.TemporaryDirectory() as tmp:

@@ -241,3 +241,30 @@ def test_a_second_reader_rosbags_decodes_the_same(both):
         for k in sorted({0, n // 3, n // 2, n - 1}):
             data = messages[k][1]
             _same(store.deserialize_cdr(data, schema.name), decode(data), f"{topic}[{k}]")
+
+
+@pytest.mark.parametrize("crc", [True, False])
+def test_chunk_crcs_when_asked_for_and_zero_otherwise(tmp_path, crc):
+    """With ``crc`` each chunk carries zlib's CRC-32 of its records (mcap's reader checks
+    it); without, zero: "not computed" in the MCAP specification."""
+    import zlib
+
+    path = tmp_path / "crc.mcap"
+    stream = McapStream(path, chunk_size=4000, crc=crc)
+    channel = stream.channel(
+        "/x", stream.schema("std_msgs/msg/Float64", "ros2msg", b"float64 data\n")
+    )
+    write = stream.group(record_template([(channel, Layout().var("d"))]))
+    for k in range(1000):
+        write(EPOCH + k, float(k))
+    stream.close()
+    with path.open("rb") as f:  # read through, the CRCs checked
+        reader = mcap_stream_reader.StreamReader(f, validate_crcs=True)
+        values = [r.data for r in reader.records if isinstance(r, mcap_records.Message)]
+    assert len(values) == 1000
+    with path.open("rb") as f:
+        reader = mcap_stream_reader.StreamReader(f, emit_chunks=True)
+        chunks = [r for r in reader.records if isinstance(r, mcap_records.Chunk)]
+    assert len(chunks) > 5
+    for chunk in chunks:
+        assert chunk.uncompressed_crc == (zlib.crc32(chunk.data) if crc else 0)

@@ -14,7 +14,10 @@ Streaming: a chunk is written and the file flushed once it holds ``chunk_size`` 
 (256 KiB, about 90 ticks of a simulated run) or ``flush_s`` wall seconds have passed, so
 a run killed without warning keeps every chunk written so far (``mcap recover`` rebuilds
 the summary); :meth:`close` finishes the file (the runner calls it however a run ends).
-Chunks are not compressed (the ``mcap`` CLI's ``mcap compress`` does it afterwards).
+Chunks are not compressed (the ``mcap`` CLI's ``mcap compress`` does it afterwards); with
+``crc=False`` they carry no CRC either (zero, which the MCAP specification reads as "not
+computed"; the summary keeps its CRC): zlib's CRC-32 is a sixth of ``--record``'s cost
+per tick (``docs/benchmarks.md``).
 """
 
 from __future__ import annotations
@@ -66,11 +69,14 @@ class McapStream:
         library: str = "",
         chunk_size: int = 256 * 1024,
         flush_s: float = 1.0,
+        crc: bool = True,
     ):
         self.path = Path(path)
         self._file: BinaryIO = self.path.open("wb")
         self.chunk_size = chunk_size
         self.flush_s = flush_s
+        #: False: chunks carry no CRC (0, "not computed" in the MCAP specification)
+        self.crc = crc
         self._schemas: list[Schema] = []
         self._channels: list[Channel] = []
         self._counts: list[int] = [0]  # per channel id (ids from 1)
@@ -221,7 +227,7 @@ class McapStream:
             chunk_start,
             chunk_end,
             size,
-            zlib.crc32(chunk),
+            zlib.crc32(chunk) if self.crc else 0,
             0,
             size,
         )

@@ -51,21 +51,24 @@ class McapRecorder:
     """The ``--record`` recorder (:class:`~waiterbt.runtime.records.Recorder`).
 
     ``epoch_ns`` is the time of the run's first tick in the file (default: the wall clock
-    when the run starts); every stamp is that plus the mission time.
+    when the run starts); every stamp is that plus the mission time. ``crc``: give each
+    chunk its CRC-32 (off by default: see :mod:`waiterbt.record.mcap_file`).
     """
 
     wants_transitions = True
 
-    def __init__(self, path: str | Path, epoch_ns: int | None = None):
+    def __init__(self, path: str | Path, epoch_ns: int | None = None, crc: bool = False):
         self.path = Path(path)
         self.epoch_ns = epoch_ns
+        self.crc = crc
         self.stream: McapStream | None = None
         self.topics: RosTopics | None = None
 
     def open(self, run: Run) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         epoch = time.time_ns() if self.epoch_ns is None else self.epoch_ns
-        self.stream = McapStream(self.path, library=f"waiterbt/{__version__}")
+        # no chunk CRCs, as rosbag2's "fastwrite" preset: a sixth of the recording's cost
+        self.stream = McapStream(self.path, library=f"waiterbt/{__version__}", crc=self.crc)
         self.stream.metadata(
             "waiterbt",
             {
