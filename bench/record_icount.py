@@ -29,6 +29,7 @@ import sys
 import tempfile
 from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
+from typing import Any
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from machine import machine_line  # noqa: E402
@@ -48,20 +49,25 @@ def child(config: str, ticks: int) -> None:
     from waiterbt.record.mcap_file import McapStream
     from waiterbt.record.mcap_recorder import McapRecorder
     from waiterbt.record.timeline import TimelineRecorder
-    from waiterbt.runtime.records import CsvTrace, Recorder
+    from waiterbt.runtime.records import CsvTrace
     from waiterbt.runtime.runner import Run, RunOptions
 
     # nothing done by the wall clock: under valgrind a wall second is a few ticks, not the
     # fifty thousand of a real run, and the summary rewritten each wall second or a chunk
     # written each wall second would be counted many times over
     runner.PROGRESS_PERIOD_S = math.inf
-    defaults = McapStream.__init__.__defaults__
-    assert defaults is not None and defaults[-1] in (1.0, math.inf)  # flush_s
-    McapStream.__init__.__defaults__ = (*defaults[:-1], math.inf)
+    opened = McapStream.__init__
+    if not getattr(opened, "by_size_only", False):
+
+        def by_size_only(self: McapStream, *args: Any, **kwargs: Any) -> None:
+            opened(self, *args, **{**kwargs, "flush_s": math.inf})
+
+        by_size_only.by_size_only = True  # type: ignore[attr-defined]
+        McapStream.__init__ = by_size_only  # type: ignore[method-assign]
 
     mission = load_mission(COCKTAIL)
     with tempfile.TemporaryDirectory() as tmp:
-        recorders: list[Recorder] = []
+        recorders: list[Any] = []  # McapRecorder and TimelineRecorder take the Run itself
         if "record" in config:
             recorders.append(McapRecorder(Path(tmp) / "run.mcap", epoch_ns=EPOCH_NS))
         if "timeline" in config:

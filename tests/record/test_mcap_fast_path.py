@@ -94,7 +94,8 @@ def both(tmp_path_factory):
     fast = McapRecorder(out / "fast.mcap", epoch_ns=EPOCH)
     plain = _PlainRecorder(out / "plain.mcap")
     # both see the very same ticks: one run, two recorders
-    run = Run(load_mission(COCKTAIL), RunOptions(duration_s=40, recorders=[fast, plain]))
+    recorders: list[Any] = [fast, plain]
+    run = Run(load_mission(COCKTAIL), RunOptions(duration_s=40, recorders=recorders))
     opened = McapStream.__init__
 
     def small_chunks(self: McapStream, *args: Any, **kwargs: Any) -> None:
