@@ -16,7 +16,7 @@ a run killed without warning keeps every chunk written so far (``mcap recover`` 
 the summary); :meth:`close` finishes the file (the runner calls it however a run ends).
 Chunks are not compressed (the ``mcap`` CLI's ``mcap compress`` does it afterwards); with
 ``crc=False`` they carry no CRC either (zero, which the MCAP specification reads as "not
-computed"; the summary keeps its CRC): zlib's CRC-32 is a sixth of ``--record``'s cost
+computed"; the summary keeps its CRC): zlib's CRC-32 is a tenth of ``--record``'s cost
 per tick (``docs/benchmarks.md``).
 """
 

@@ -67,7 +67,7 @@ class McapRecorder:
     def open(self, run: Run) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         epoch = time.time_ns() if self.epoch_ns is None else self.epoch_ns
-        # no chunk CRCs, as rosbag2's "fastwrite" preset: a sixth of the recording's cost
+        # no chunk CRCs, as rosbag2's "fastwrite" preset: a tenth of the recording's cost
         self.stream = McapStream(self.path, library=f"waiterbt/{__version__}", crc=self.crc)
         self.stream.metadata(
             "waiterbt",
