@@ -14,11 +14,11 @@ from __future__ import annotations
 import time
 from collections.abc import Callable, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from waiterbt.core.version import __version__
 from waiterbt.record.mcap_file import McapStream
-from waiterbt.record.ros2msg import Layout, record_group, schema_text
+from waiterbt.record.ros2msg import Layout, record_template, schema_text
 from waiterbt.record.topics import RosTopics
 from waiterbt.runtime.records import TickRecord
 
@@ -37,13 +37,7 @@ class McapSink:
         self.stream.message(channel, log_time_ns, data)
 
     def group(self, messages: Sequence[tuple[int, Layout]]) -> Callable[..., None]:
-        encode, offsets = record_group(messages)
-        records = self.stream.records
-
-        def write(t_ns: int, *values: Any) -> None:
-            records(t_ns, encode(t_ns, *values), offsets)
-
-        return write
+        return self.stream.group(record_template(messages))
 
     def channel(self, topic: str, type_name: str) -> int:
         schema = self._schemas.get(type_name)
@@ -57,21 +51,24 @@ class McapRecorder:
     """The ``--record`` recorder (:class:`~waiterbt.runtime.records.Recorder`).
 
     ``epoch_ns`` is the time of the run's first tick in the file (default: the wall clock
-    when the run starts); every stamp is that plus the mission time.
+    when the run starts); every stamp is that plus the mission time. ``crc``: give each
+    chunk its CRC-32 (off by default: see :mod:`waiterbt.record.mcap_file`).
     """
 
     wants_transitions = True
 
-    def __init__(self, path: str | Path, epoch_ns: int | None = None):
+    def __init__(self, path: str | Path, epoch_ns: int | None = None, crc: bool = False):
         self.path = Path(path)
         self.epoch_ns = epoch_ns
+        self.crc = crc
         self.stream: McapStream | None = None
         self.topics: RosTopics | None = None
 
     def open(self, run: Run) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
         epoch = time.time_ns() if self.epoch_ns is None else self.epoch_ns
-        self.stream = McapStream(self.path, library=f"waiterbt/{__version__}")
+        # no chunk CRCs, as rosbag2's "fastwrite" preset: a tenth of the recording's cost
+        self.stream = McapStream(self.path, library=f"waiterbt/{__version__}", crc=self.crc)
         self.stream.metadata(
             "waiterbt",
             {
