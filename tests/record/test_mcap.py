@@ -457,3 +457,34 @@ def test_a_real_robot_recording_has_no_simulation_topics(tmp_path):
     assert (tf.transform.translation.x, tf.transform.translation.y) == (odom.x, odom.y)
     assert abs(odom.x) + abs(odom.y) > 0.1  # it moved
     assert all(math.isinf(m.range) and m.range > 0 for _t, m in rec.messages["/ir/range_0"])
+
+
+def test_guests_who_come_and_go_are_drawn_only_while_in_the_room(tmp_path):
+    # reception.yaml: guests arrive over the evening; the guests' markers hold only those in
+    # the room at that time, never the absent ones (parked far away, NaN in guests())
+    from waiterbt.mission import load_mission
+    from waiterbt.record.mcap_recorder import McapRecorder
+    from waiterbt.runtime.runner import Run, RunOptions
+    from waiterbt.sim.randomise import sample_world
+    from waiterbt.sim.world import load_world
+
+    out = tmp_path / "reception.mcap"
+    world = ROOT / "missions" / "worlds" / "reception.yaml"
+    options = RunOptions(duration_s=120, seed=1, world=str(world), recorders=[McapRecorder(out)])
+    Run(load_mission(COCKTAIL), options).execute()
+    sampled = sample_world(load_world(world), 1)
+    arrive = [g.arrive_s for g in sampled.guests]
+    leave = [g.leave_s for g in sampled.guests]
+    rec = Recording(out)
+    counts = []
+    for t_ns, msg in rec.messages["/world"]:
+        guests = [m for m in msg.markers if m.ns == "guests"]
+        if not guests:
+            continue
+        pts = [p for m in guests for p in m.points]
+        assert all(math.isfinite(p.x) and math.isfinite(p.y) for p in pts)
+        t = t_ns / 1e9
+        # never more than are due (an arrival is put off while someone stands on its place)
+        assert len(pts) <= sum(1 for a, b in zip(arrive, leave) if a <= t < b)
+        counts.append(len(pts))
+    assert counts[0] < counts[-1] < len(arrive)  # the room fills up, not all are there yet

@@ -343,7 +343,10 @@ class RosTopics:
         """The guests, and once a second the room."""
         if self._ticks % self.room_every == 0:
             self.sink.message(self.c_world, t_ns, self.room)
-        if self.write_guests is not None:
+        crowd = getattr(self.driver, "crowd", None)
+        if self.write_guests is not None and crowd is not None and crowd.scheduled:
+            self.sink.message(self.c_world, t_ns, self._present_guests(t_ns, crowd.present))
+        elif self.write_guests is not None:
             # rows (x, y, radius): a sphere of the guest's size standing on the floor
             guests = self.driver.guests()
             groups = self.guest_groups
@@ -351,6 +354,29 @@ class RosTopics:
                 self.write_guests(t_ns, sec, nsec, guests.tobytes())
             else:
                 self.write_guests(t_ns, sec, nsec, *(guests[g].tobytes() for g in groups))
+
+    def _present_guests(self, t_ns: int, present: np.ndarray) -> bytes:
+        """The guests' MarkerArray when some come late or leave: the same SPHERE_LISTs as
+        the fixed-shape message, holding only the guests in the room now (slower: it is
+        written field by field, 10 times a second, only in such worlds)."""
+        guests = self.driver.guests()
+        rows: list[list[int]] = [
+            list(range(len(guests))) if g is None else [int(k) for k in g]
+            for g in self.guest_groups
+        ]
+        w = CdrWriter().u32(len(rows))
+        for i, ks in enumerate(rows):
+            d = 2 * float(guests[ks[0], 2])
+            pts = [(float(guests[k, 0]), float(guests[k, 1]), float(guests[k, 2])) for k in ks]
+            pts = [p for k, p in zip(ks, pts) if present[k]]
+            w.header(t_ns, "map").string("guests").i32(i).i32(_SPHERE_LIST).i32(0)
+            w.f64(*self.origin, 0.0, 0.0, 0.0, 0.0, 1.0).f64(d, d, d)
+            for c in _GUEST:
+                w.f32(c)
+            w.i32(0).u32(0).boolean(False).points(pts).u32(0)
+            w.string("").header(0, "").string("").u32(0)
+            w.u32(0).string("").string("").string("").u32(0).boolean(False)
+        return w.bytes()
 
     def _log(self, t_ns: int, record: TickRecord) -> None:
         w = CdrWriter().time(t_ns).u32(len(record.transitions))
