@@ -31,6 +31,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import statistics
 import sys
 import tempfile
 import time
@@ -99,7 +100,17 @@ def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--ticks", type=int, default=4000)
     parser.add_argument("--rounds", type=int, default=5)
+    parser.add_argument(
+        "--paired",
+        type=int,
+        default=0,
+        metavar="N",
+        help="instead: N pairs of runs, off and --record back to back (order alternating);"
+        " the median and quartiles of the pairs' differences",
+    )
     args = parser.parse_args(argv)
+    if args.paired:
+        return paired(args.paired, args.ticks)
     best = {c: float("inf") for c in CONFIGS}
     inside = {c: float("inf") for c in CONFIGS}
     size = dict.fromkeys(CONFIGS, 0)
@@ -127,6 +138,35 @@ def main(argv: list[str] | None = None) -> int:
             f"| {config} | {best[config] * 1e6:.1f} | {'' if off else f'{extra * 1e6:+.1f}'} | "
             f"{'' if off else f'{inside[config] * 1e6:.1f}'} | {size[config] / args.ticks:.0f} |"
         )
+    return 0
+
+
+def paired(pairs: int, ticks: int) -> int:
+    """``off`` and ``--record`` back to back, ``pairs`` times: the extra per tick of each pair.
+
+    A slow spell of the machine (another job, the host) lasts longer than two runs, so it
+    falls on both runs of a pair and cancels in their difference, where a best-of-rounds
+    table can pair one configuration's lucky round with another's unlucky one."""
+    diffs, offs = [], []
+    load_before = os.getloadavg()
+    with tempfile.TemporaryDirectory() as tmp:
+        for k in range(pairs):
+            order = ("off", "--record") if k % 2 == 0 else ("--record", "off")
+            got = {c: time_run(c, ticks, tmp, False)[0] for c in order}
+            diffs.append(got["--record"] - got["off"])
+            offs.append(got["off"])
+    load_after = os.getloadavg()
+    q1, med, q3 = statistics.quantiles(diffs, n=4) if pairs >= 2 else (diffs[0],) * 3
+    print(machine_line())
+    print(
+        f"cocktail on the simulator, {ticks} ticks a run, {pairs} pairs (off, --record);"
+        f" load average {load_before[0]:.2f} before, {load_after[0]:.2f} after"
+    )
+    print(f"off: median {statistics.median(offs) * 1e6:.1f} µs/tick")
+    print(
+        f"--record extra: median {med * 1e6:+.1f} µs/tick (quartiles {q1 * 1e6:+.1f}"
+        f" .. {q3 * 1e6:+.1f}; pairs: {', '.join(f'{d * 1e6:+.0f}' for d in diffs)})"
+    )
     return 0
 
 
