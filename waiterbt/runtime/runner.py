@@ -15,6 +15,7 @@ The statuses and their exit codes are in :mod:`~waiterbt.runtime.outcome` and
 
 from __future__ import annotations
 
+import gc
 import math
 import time
 from array import array
@@ -213,7 +214,7 @@ class Run:
                 recorder.open(self)
                 self._opened.append(recorder)
             py_trees.trees.setup(self.tree, context=self.ctx)
-            exit_code = self._loop()
+            exit_code = self._frozen_loop()
         except KeyboardInterrupt:
             self._end("interrupted", "interrupted (Ctrl-C or a kill)")
             bring_to_rest(self, emergency=True)
@@ -228,6 +229,18 @@ class Run:
                 halt(self)
             self._finish()
         return RunResult(self.final_summary, exit_code, self.jitter, self.transitions)
+
+    def _frozen_loop(self) -> int:
+        """The loop, with everything built before it kept out of the garbage collector's
+        sweeps (``gc.freeze``): the tree, the world, the driver and the recorders live for
+        the whole run, and sweeping them again and again cost about a tenth of a simulated
+        tick (``docs/benchmarks.md``). They go back to the collector when the loop ends."""
+        gc.collect()
+        gc.freeze()
+        try:
+            return self._loop()
+        finally:
+            gc.unfreeze()
 
     def _loop(self) -> int:
         deadline = time.monotonic()
