@@ -142,15 +142,20 @@ def test_unknown_and_unreachable_places_are_errors_at_the_value(tmp_path):
     assert "inside the e-stop range 0.3 m" in str(info.value)
 
 
-def test_navigate_closes_the_last_gap_to_a_place_with_the_ir(run, tmp_path):
-    # the robot's map has the bar 25 cm nearer than it stands: on arrival by the map the IR
-    # sees it 25 cm too far and navigate closes the gap, so the robot really ends `gap` off it
+def with_wrong_map(tmp_path: Path, leaf: str) -> str:
+    """The mission of ``leaf`` whose robot's map has the bar 25 cm nearer than it stands."""
     text = EMPTY_BALLROOM.read_text().replace("at: [6.0, 9.7], size", "at: [6.0, 9.45], size")
     wrong = tmp_path / "wrong_map.yaml"
     wrong.write_text(text)
-    path = Path(mission(tmp_path, "navigate: {to: bar}"))
+    path = Path(mission(tmp_path, leaf))
     path.write_text(path.read_text().replace("tree:", f"map: {wrong}\ntree:"))
-    ran = run(str(path), seed=3)
+    return str(path)
+
+
+def test_navigate_closes_the_last_gap_to_a_place_with_the_ir(run, tmp_path):
+    # the robot's map has the bar 25 cm nearer than it stands: on arrival by the map the IR
+    # sees it 25 cm too far and navigate closes the gap, so the robot really ends `gap` off it
+    ran = run(with_wrong_map(tmp_path, "navigate: {to: bar}"), seed=3)
     s = ran.summary
     assert s["status"] == "success" and s["collisions"] == 0
     closing = [e for e in ran.trace["event"] if "the IR puts bar" in e]
@@ -166,12 +171,7 @@ def test_navigate_closes_the_last_gap_to_a_place_with_the_ir(run, tmp_path):
 def test_a_point_is_not_measured_with_the_ir(run, tmp_path):
     # the same wrong map, to a point in front of the bar: a point has no surface to measure,
     # so the robot stops where its belief says and the map's 25 cm error stays
-    text = EMPTY_BALLROOM.read_text().replace("at: [6.0, 9.7], size", "at: [6.0, 9.45], size")
-    wrong = tmp_path / "wrong_map.yaml"
-    wrong.write_text(text)
-    path = Path(mission(tmp_path, "navigate: {to: [6.0, 8.5]}"))
-    path.write_text(path.read_text().replace("tree:", f"map: {wrong}\ntree:"))
-    ran = run(str(path), seed=3)
+    ran = run(with_wrong_map(tmp_path, "navigate: {to: [6.0, 8.5]}"), seed=3)
     assert ran.summary["status"] == "success"
     assert not any("the IR puts" in e for e in ran.trace["event"])
     belief_y = ran.summary["final_pose"][1] + load_world(EMPTY_BALLROOM).start[1]

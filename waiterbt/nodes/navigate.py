@@ -130,39 +130,37 @@ class Navigate(MotionLeaf):
         self.aside = False  # following a step aside (hemmed in), not a path to the place
         self.expected: Any = None  # the IR ranges the map predicts (arriving by the IR)
 
+    def planner_static(self) -> PathPlanner:
+        """The map's own planner (without the people seen now), built once."""
+        if self.planner is None:
+            require()
+            from waiterbt.nav.people import map_outlines
+            from waiterbt.nav.planner import PathPlanner
+
+            inflate = self.run.robot.radius_m + self.clearance_m
+            self.planner = PathPlanner(self.nav_map.world, inflate)
+            self.outlines = map_outlines(self.nav_map)
+        return self.planner
+
     def _planner(self) -> PathPlanner:
         """The map's planner; one that also keeps off the people seen now, if any."""
-        require()
-        from waiterbt.nav.people import PERSON_RADIUS_M, map_outlines, unexplained_echoes
+        from waiterbt.nav.people import PERSON_RADIUS_M, unexplained_echoes
         from waiterbt.nav.planner import PathPlanner
 
-        nav_map = self.run.nav_map
-        if nav_map is None:
-            raise RuntimeError(f"{self.name}: the run has no map (a world or a map: file)")
-        if self.planner is None:
-            inflate = self.run.robot.radius_m + self.clearance_m
-            self.planner = PathPlanner(nav_map.world, inflate)
-            self.outlines = map_outlines(nav_map)
+        static = self.planner_static()
         run = self.run
         if run.obs is None:
-            return self.planner
-        here = nav_map.to_map(run.pose())
+            return static
+        here = self.nav_map.to_map(run.pose())
         bearings = np.radians(np.asarray(run.robot.ir.bearings_deg, dtype=float))
         people = unexplained_echoes(
             self.outlines, here, run.obs.ranges, bearings, run.robot.radius_m, EXPLAINED_M
         )
         if not people:
-            return self.planner
+            return static
         # someone the map does not know is near: plan round them this time
         extra = [(p, PERSON_RADIUS_M) for p in people]
-        return PathPlanner(nav_map.world, self.planner.inflate_m, extra)
-
-    def planner_static(self) -> PathPlanner:
-        """The map's own planner (without the people seen now)."""
-        if self.planner is None:
-            self._planner()
-        assert self.planner is not None
-        return self.planner
+        return PathPlanner(self.nav_map.world, static.inflate_m, extra)
 
     def initialise(self) -> None:
         self.held_since = None

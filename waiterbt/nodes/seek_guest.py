@@ -201,6 +201,14 @@ class SeekGuest(MotionLeaf):
             return self._close_in()
         return self._roam()
 
+    def _corridor(self) -> Any:
+        """The robot's IR corridor (:class:`~waiterbt.robot.corridor.Corridor`), built once."""
+        if self.corridor is None:
+            from waiterbt.robot.corridor import Corridor
+
+            self.corridor = Corridor(self.run.robot)
+        return self.corridor
+
     def _look(self, here: tuple[float, float]) -> None:
         """The cells within the IR's reach of ``here`` are seen now."""
         if not len(self.cells):
@@ -212,14 +220,11 @@ class SeekGuest(MotionLeaf):
     def _clear_towards(self, u: tuple[float, float], gap: float) -> bool:
         """Is the corridor towards the guest clear up to the guest (or ``CLEAR_START_M``)?"""
         from waiterbt.nav.people import CLEAR_START_M
-        from waiterbt.robot.corridor import Corridor
 
         run = self.run
-        if self.corridor is None:
-            self.corridor = Corridor(run.robot)
         if run.obs is None:
             return True
-        free = self.corridor.clearance(run.obs.ranges, u[0], u[1])
+        free = self._corridor().clearance(run.obs.ranges, u[0], u[1])
         return free == free and free >= min(CLEAR_START_M, gap - 0.05)
 
     def _close_in(self) -> Status:
@@ -267,13 +272,10 @@ class SeekGuest(MotionLeaf):
     def _back_off(self, u: tuple[float, float], gap: float) -> Status:
         """Step straight back from a guest that is too near to come in towards, if the way
         back is clear; else leave the guest for now (as a blocked one) and roam on."""
-        from waiterbt.robot.corridor import Corridor
 
         run = self.run
         step = BACK_OFF_TO_M - gap
-        if self.corridor is None:
-            self.corridor = Corridor(run.robot)
-        free = self.corridor.clearance(run.obs.ranges, -u[0], -u[1]) if run.obs else math.nan
+        free = self._corridor().clearance(run.obs.ranges, -u[0], -u[1]) if run.obs else math.nan
         if not (free == free and free >= step + 0.3):  # NaN: unknown, never taken
             assert self.target is not None
             self.served.append((*self.target, run.clock.now() - self.revisit_s + BLOCKED_S))
@@ -321,10 +323,7 @@ class SeekGuest(MotionLeaf):
         planner = self.planner
         assert planner is not None
         from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
-        from waiterbt.robot.corridor import Corridor
 
-        if self.corridor is None:
-            self.corridor = Corridor(run.robot)
         ranges = run.obs.ranges if run.obs is not None else ()
         here = self.nav_map.to_map(run.pose())
         if len(self.cells):
@@ -336,9 +335,11 @@ class SeekGuest(MotionLeaf):
                     break
                 goal = (float(self.cells[i, 0]), float(self.cells[i, 1]))
                 path = planner.plan(here, goal)
-                if path is not None and first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
+                if path is not None and first_leg_clear(
+                    self._corridor(), ranges, path, CLEAR_START_M
+                ):
                     self.roam_cell, self.roam_estops = int(i), run.estops
                     return path
         from waiterbt.nav.people import escape_path
 
-        return escape_path(self.corridor, planner, ranges, here)
+        return escape_path(self._corridor(), planner, ranges, here)
