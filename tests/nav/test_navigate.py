@@ -142,9 +142,11 @@ def test_unknown_and_unreachable_places_are_errors_at_the_value(tmp_path):
     assert "inside the e-stop range 0.3 m" in str(info.value)
 
 
-def with_wrong_map(tmp_path: Path, leaf: str) -> str:
-    """The mission of ``leaf`` whose robot's map has the bar 25 cm nearer than it stands."""
-    text = EMPTY_BALLROOM.read_text().replace("at: [6.0, 9.7], size", "at: [6.0, 9.45], size")
+def with_wrong_map(tmp_path: Path, leaf: str, nearer_m: float = 0.25) -> str:
+    """The mission of ``leaf`` whose robot's map has the bar ``nearer_m`` nearer than it
+    stands."""
+    moved = f"at: [6.0, {9.7 - nearer_m:g}], size"
+    text = EMPTY_BALLROOM.read_text().replace("at: [6.0, 9.7], size", moved)
     wrong = tmp_path / "wrong_map.yaml"
     wrong.write_text(text)
     path = Path(mission(tmp_path, leaf))
@@ -166,6 +168,61 @@ def test_navigate_closes_the_last_gap_to_a_place_with_the_ir(run, tmp_path):
     true_y = s["true_final_pose"][1] + start[1]
     gap = (9.7 - 0.3) - true_y - 0.25  # the real bar's front edge to the robot's rim
     assert gap == pytest.approx(0.45, abs=0.05)
+
+
+def test_a_difference_too_big_for_drift_is_not_closed(run, tmp_path):
+    # the map has the bar 50 cm nearer than it stands: more than the odometry drifts, so it
+    # is taken for someone between the robot and the bar, and not closed
+    ran = run(with_wrong_map(tmp_path, "navigate: {to: bar}", nearer_m=0.5), seed=3)
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    events = [e for e in ran.trace["event"] if e]
+    assert not any("the IR puts" in e for e in events)
+    said = [e for e in events if "navigate: something" in e]
+    assert len(said) == 1
+    cm = int(said[0].split("something ")[1].split(" cm")[0])
+    assert 35 <= cm <= 65  # the map's 50 cm, less or plus the drift (as for 25 cm above)
+    start = load_world(EMPTY_BALLROOM).start
+    true_y = s["true_final_pose"][1] + start[1]
+    gap = (9.7 - 0.3) - true_y - 0.25
+    assert gap == pytest.approx(0.95, abs=0.1)  # where the wrong map put it, drift and all
+
+
+def test_the_nearest_spots_tried_are_spread_along_the_place():
+    from waiterbt.nav.goals import SPREAD_M, goal_candidates
+    from waiterbt.robot.profile import load_robot
+
+    nav_map = NavMap(load_world(EMPTY_BALLROOM))
+    robot = load_robot(None)
+    planner = PathPlanner(nav_map.world, robot.radius_m + 0.15)
+    here = (6.0, 8.0)
+    goals = goal_candidates(nav_map, planner, "bar", "nearest", here, 0.45, robot)
+    assert goals[0] == pytest.approx((6.0, 8.7), abs=0.03)  # straight ahead first
+    assert len(goals) >= 6
+    assert all(math.dist(a, b) >= SPREAD_M for i, a in enumerate(goals) for b in goals[:i])
+    # nearest first among them; six tries reach 1 m along the bar either way
+    assert [math.dist(g, here) for g in goals] == sorted(math.dist(g, here) for g in goals)
+    assert max(abs(g[0] - 6.0) for g in goals[:6]) >= 1.0
+
+
+def test_at_the_bar_between_two_guests_navigate_arrives_by_the_ir(run, tmp_path):
+    # the robot starts `gap` off the bar with a guest 10 cm from it on either side and the
+    # wall behind: no spot at the bar is free of the people seen, and no path starts clear,
+    # but the IR says the robot is at the bar -- so it is there, not blocked
+    world = tmp_path / "bar.yaml"
+    world.write_text(
+        "room: {width: 4, height: 1.9}\nrobot: {start: [2, 0.9]}\n"
+        "objects:\n  - box: {name: bar, at: [2, 1.75], size: [4, 0.3]}\n"
+        "guests:\n  - stand: {at: [1.4, 0.9], radius: 0.25}\n"
+        "  - stand: {at: [2.6, 0.9], radius: 0.25}\n"
+    )
+    ran = run(mission(tmp_path, "navigate: {to: bar, blocked_timeout: 10 s}", world, 60))
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    events = [e for e in ran.trace["event"] if e]
+    assert any("navigate: at bar by the IR" in e for e in events)
+    assert not any("no free path for" in e for e in events)
+    assert s["sim_time_s"] < 5.0
 
 
 def test_a_point_is_not_measured_with_the_ir(run, tmp_path):
@@ -192,3 +249,22 @@ def test_a_blocked_start_waits_and_plans_again_then_goes(run, tmp_path):
     events = [e for e in ran.trace["event"] if e]
     assert any("no free path to (8 0.6) now" in e for e in events)
     assert not any("no free path for" in e for e in events)
+
+
+def test_people_in_the_short_way_are_waited_for_before_a_long_way_round(run, tmp_path):
+    # a guest stands in the 1.2 m gap between two boxes, on the straight way to the goal, and
+    # leaves after 2 s; the way round the boxes is 3.4 m longer. navigate waits for the guest
+    # rather than setting off round the room, then takes the short way
+    world = tmp_path / "gap.yaml"
+    world.write_text(
+        "room: {width: 7, height: 6}\nrobot: {start: [2, 3]}\n"
+        "objects:\n  - box: {at: [3, 4.8], size: [0.4, 2.4]}\n"
+        "  - box: {at: [3, 1.65], size: [0.4, 1.5]}\n"
+        "guests:\n  - stand: {at: [3, 3.3], radius: 0.25, leave: 2 s}\n"
+    )
+    ran = run(mission(tmp_path, "navigate: {to: [5, 3]}", world, duration=60))
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    events = [e for e in ran.trace["event"] if e]
+    assert any("navigate: people in the way to (5 3); waiting" in e for e in events)
+    assert s["distance_m"] < 3.5  # the straight 3 m, not the 6.4 m round the boxes

@@ -153,3 +153,41 @@ def test_map_nodes_without_a_map_are_errors_at_the_node(tmp_path):
     lines = str(info.value).splitlines()
     assert any(line.startswith(f"{path}:4:14: error: 'Seek Guest' needs a map") for line in lines)
     assert any(line.startswith(f"{path}:4:32: error: 'Guest Ahead' needs a map") for line in lines)
+
+
+def test_seek_guest_goes_back_for_a_guest_it_saw_on_the_way(run, tmp_path):
+    # two guests in sight of the start (3, 1), east-north-east and west-north-west: seek_guest
+    # serves the nearer, then heads straight for the other, whom it saw at the start and
+    # remembers though the IR no longer reaches them from where it served -- rather than
+    # roaming the room until it comes across them (19 s later, without the memory)
+    tree = (
+        "  repeat:\n    count: 2\n    child:\n"
+        "      sequence: [seek_guest: {dock_range: 0.8}, dock, serve: {seconds: 1}]"
+    )
+    guests = "  - stand: {at: [4.29, 1.54]}\n  - stand: {at: [1.61, 1.57]}"
+    path = write(tmp_path, tree, guests, duration=60)
+    room = tmp_path / "room.yaml"
+    room.write_text(room.read_text().replace("start: [1, 1]", "start: [3, 1]"))
+    ran = run(path, seed=2)
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    assert (s["offers"], s["guests_offered"], s["wasted_docks"]) == (2, 2, 0)
+    t, events = ran.trace["t"], ran.trace["event"]
+    serves = [t[i] for i, e in enumerate(events) if "serve" in e.split(";")]
+    assert serves[1] - serves[0] < 10.0, serves
+
+
+def test_a_guest_already_in_front_is_served_from_where_the_robot_stands(run, tmp_path):
+    # the robot stops 0.28 m short of a guest ahead (east, rim to rim): too near to come in
+    # towards, but in front of the way it came -- seek_guest serves from there, no step back
+    tree = (
+        "  sequence: [move: {by: [0.5, 0]}, seek_guest: {dock_range: 0.8}, dock, guest_ahead,"
+        " serve: {seconds: 1}]"
+    )
+    ran = run(write(tmp_path, tree, "  - stand: {at: [2.25, 1.2], radius: 0.25}"))
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    assert (s["offers"], s["wasted_docks"]) == (1, 0)
+    events = [e for e in ran.trace["event"] if e]
+    assert any("guest found in front" in e for e in events)
+    assert not any("step back" in e for e in events)

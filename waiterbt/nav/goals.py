@@ -2,7 +2,8 @@
 
 A named place is approached on a ring ``gap`` (robot rim to outline) round the object: the
 robot's centre ends ``radius + gap`` from the table's rim or the box's sides. ``side``:
-``nearest`` -- the free spots of the ring (every 5 cm of it), nearest to the robot first;
+``nearest`` -- the free spots of the ring (every 5 cm of it), nearest to the robot first and
+at least 0.4 m apart (the next one tried is not blocked by the same guest);
 ``north``/``south``/``east``/``west`` -- the one spot on that side (+y, -y, +x, -x of the
 map frame) of the object's centre.
 """
@@ -22,6 +23,9 @@ SIDES = ("nearest", "north", "south", "east", "west")
 _COMPASS = {"north": (0.0, 1.0), "south": (0.0, -1.0), "east": (1.0, 0.0), "west": (-1.0, 0.0)}
 #: spacing of the candidate spots on a place's ring (m)
 RING_STEP_M = 0.05
+#: the goals tried for ``side: nearest`` are at least this far apart (m): a guest standing at
+#: the nearest spot blocks its neighbours too, so the next try is farther along the ring
+SPREAD_M = 0.4
 
 
 def ring(obj: Box | Table, distance_m: float) -> list[Vec]:
@@ -75,5 +79,11 @@ def goal_candidates(
     if side != "nearest":
         p = side_point(obj, side, distance)
         return [p] if planner.is_free(p) else []
-    spots = [p for p in ring(obj, distance) if planner.is_free(p)]
-    return sorted(spots, key=lambda p: math.dist(p, here))
+    spots = sorted(
+        (p for p in ring(obj, distance) if planner.is_free(p)), key=lambda p: math.dist(p, here)
+    )
+    spread: list[Vec] = []
+    for p in spots:
+        if all(math.dist(p, q) >= SPREAD_M for q in spread):
+            spread.append(p)
+    return spread

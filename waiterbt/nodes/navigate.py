@@ -31,8 +31,23 @@ REPLAN_S = 1.0
 #: on arrival at a named place, an IR-measured error along the way to it larger than this
 #: is closed by a short move (m; docs/navigation.md#arriving-by-the-ir)
 CLOSE_MIN_M = 0.02
+#: ... and one larger than this is not the odometry's drift but someone between the robot and
+#: the place (a guest at the bar): nothing is closed (m)
+CLOSE_MAX_M = 0.35
+#: a place read nearer than the map predicts may be a guest in front of it rather than drift,
+#: and backing off from a guest can take the robot out of the bar's reach: the robot backs
+#: off at most this much (m)
+CLOSE_BACK_MAX_M = 0.1
 #: ... measured by the sensor facing the place, if one is within this of the line to it (deg)
 FACING_DEG = 25.0
+#: a path round the people seen that is this much longer than the map's own path to the same
+#: goal (m) is taken only after waiting ``DETOUR_WAIT_S`` (s) for them to move out of the way
+DETOUR_M = 2.0
+DETOUR_WAIT_S = 3.0
+#: no free path, but the IR puts the robot's rim within this of ``gap`` from the place, and
+#: the belief within ``ARRIVED_BELIEF_M``: it is there (m)
+ARRIVED_M = 0.12
+ARRIVED_BELIEF_M = 0.15
 
 
 class Navigate(MotionLeaf):
@@ -127,6 +142,8 @@ class Navigate(MotionLeaf):
         self.no_path_since: float | None = None  # waiting for a way on since (mission s)
         self.planned_at = 0.0
         self.closing = False  # the last, IR-measured short move to a named place
+        self.arrived = False  # no path, but the IR says the robot is at the place already
+        self.detour_since: float | None = None  # waiting for people to clear the short way
         self.aside = False  # following a step aside (hemmed in), not a path to the place
         self.expected: Any = None  # the IR ranges the map predicts (arriving by the IR)
 
@@ -167,6 +184,8 @@ class Navigate(MotionLeaf):
         self.no_path_since = None
         self.follower = None
         self.closing = False
+        self.arrived = False
+        self.detour_since = None
         super().initialise()
 
     def command(self) -> None:
@@ -192,6 +211,16 @@ class Navigate(MotionLeaf):
                 break
         self.planned_at = run.clock.now()
         self.aside = False
+        if path is not None and self._wait_out_detour(planner, here, path):
+            self.follower = None
+            run.engine.stop("smooth")
+            return
+        if path is None and self._there_by_ir():
+            run.emit(f"navigate: at {self._label()} by the IR")
+            self.follower = None
+            self.arrived = True
+            run.engine.stop("smooth")
+            return
         if path is None:
             if self.no_path_since is None:
                 self.no_path_since = self.planned_at
@@ -236,6 +265,8 @@ class Navigate(MotionLeaf):
         return super().update()
 
     def progress(self) -> Status:
+        if self.arrived:
+            return self.settled()
         run = self.run
         now = run.clock.now()
         since = self.no_path_since
@@ -257,23 +288,44 @@ class Navigate(MotionLeaf):
             return Status.SUCCESS if not self._close_by_ir() else Status.RUNNING
         return Status.RUNNING
 
-    def _close_by_ir(self) -> bool:
-        """At rest by the belief at a named place the IR can see: compare the sensor facing
-        it with the range the map predicts from the belief, and start a short move that
-        closes the difference (the odometry has drifted;
-        ``docs/navigation.md#arriving-by-the-ir``). False when there is nothing
-        to close: the place is black or a point, unseen (beyond the IR's range), or already
-        within ``CLOSE_MIN_M`` of ``gap``."""
+    def _wait_out_detour(
+        self, planner: PathPlanner, here: tuple[float, float], path: list[tuple[float, float]]
+    ) -> bool:
+        """Should the robot wait rather than take ``path``? Yes while ``path`` (planned round
+        the people seen) is more than ``DETOUR_M`` longer than the map's own path to the same
+        goal, for up to ``DETOUR_WAIT_S``: people move, and a long way round the room, planned
+        from a glimpse of 1.2 m, is often worse than a few seconds' wait."""
+        from waiterbt.nav.planner import path_length
+
+        static = self.planner_static()
+        if planner is static:
+            self.detour_since = None
+            return False
+        direct = static.plan(here, path[-1])
+        if direct is None or path_length(path) - path_length(direct) <= DETOUR_M:
+            self.detour_since = None
+            return False
+        now = self.run.clock.now()
+        if self.detour_since is None:
+            self.detour_since = now
+            self.run.emit(f"navigate: people in the way to {self._label()}; waiting")
+        return now - self.detour_since < DETOUR_WAIT_S - 1e-9
+
+    def _facing(self) -> tuple[tuple[float, float], float, float, float] | None:
+        """The sensor facing the named place: the unit vector ``u`` to the place's nearest
+        point, and that sensor's reading, the reading the map predicts from the belief (m)
+        and its cosine to ``u``; None when the place is black or a point, or no sensor is
+        within ``FACING_DEG`` of ``u`` with a reading, or the place is beyond the IR."""
         run = self.run
         place = self.nav_map.place(self.to) if isinstance(self.to, str) else None
         if place is None or getattr(place, "black", False) or run.obs is None:
-            return False
+            return None
         here = self.nav_map.to_map(run.pose())
         px, py = _nearest_on(place, here)
         dx, dy = px - here[0], py - here[1]
         d = math.hypot(dx, dy)
         if d < 1e-9:
-            return False
+            return None
         u = (dx / d, dy / d)
         if self.expected is None:
             from waiterbt.sim.geometry import build_scene
@@ -282,9 +334,8 @@ class Navigate(MotionLeaf):
             self.expected = IRArray(
                 run.robot.ir, run.robot.radius_m, build_scene(self.nav_map.world)
             )
-        # what the sensor facing the place reads against what the map says it should read
-        # from the belief, as a distance along u; only a sensor within 25 degrees of u: one
-        # further off grazes a round table, where a small sideways error reads as a big one
+        # only a sensor within 25 degrees of u: one further off grazes a round table, where
+        # a small sideways error reads as a big one
         predicted = self.expected.true_ranges(here[0], here[1], np.zeros((0, 2)), np.zeros(0))
         bearings = run.robot.ir.bearings_deg
         cosines = [
@@ -294,9 +345,43 @@ class Navigate(MotionLeaf):
         r, p = run.obs.ranges[i], float(predicted[i])
         ok = math.isfinite(r) and r > 0 and p <= run.robot.ir.max_range_m
         if not ok or cosines[i] < math.cos(math.radians(FACING_DEG)):
+            return None
+        return u, float(r), p, cosines[i]
+
+    def _there_by_ir(self) -> bool:
+        """Already at the named place: the sensor facing it puts the robot's rim within
+        ``ARRIVED_M`` of ``gap`` from it, and the belief to within ``ARRIVED_BELIEF_M`` (so
+        the echo is the place, not someone in front of it). A robot that drifted to the bar
+        with guests on both sides has nowhere left to plan to, and is there all the same."""
+        facing = self._facing()
+        if facing is None:
             return False
-        off = (r - p) * cosines[i]
+        _, r, p, cos = facing
+        radius = self.run.robot.radius_m
+        seen = (radius + r) * cos - radius  # rim to the place along the way to it, by the IR
+        believed = (radius + p) * cos - radius  # ... by the map from the belief
+        gap = self.gap_m
+        return abs(seen - gap) <= ARRIVED_M and abs(believed - gap) <= ARRIVED_BELIEF_M
+
+    def _close_by_ir(self) -> bool:
+        """At rest by the belief at a named place the IR can see: compare the sensor facing
+        it with the range the map predicts from the belief, and start a short move that
+        closes the difference (the odometry has drifted;
+        ``docs/navigation.md#arriving-by-the-ir``). False when there is nothing
+        to close: the place is black or a point, unseen (beyond the IR's range), already
+        within ``CLOSE_MIN_M`` of ``gap``, or more than ``CLOSE_MAX_M`` off, or more than
+        ``CLOSE_BACK_MAX_M`` nearer than the map says (someone may stand between the robot and
+        the place)."""
+        facing = self._facing()
+        if facing is None:
+            return False
+        run = self.run
+        u, r, p, cos = facing
+        off = (r - p) * cos
         if abs(off) <= CLOSE_MIN_M:
+            return False
+        if abs(off) > CLOSE_MAX_M or off < -CLOSE_BACK_MAX_M:
+            run.emit(f"navigate: something {off * 100:+.0f} cm off before {self._label()}")
             return False
         x, y = run.motion.position
         run.engine.move_to(x + off * u[0], y + off * u[1])

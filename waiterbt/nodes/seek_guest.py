@@ -31,10 +31,19 @@ _TRIES = 12
 #: a guest nearer than this (m, rim to echo) is stepped back from before the approach, so
 #: the robot comes in towards them (an offer is made in front: docs/serving.md)
 BACK_OFF_GAP_M = 0.4
-#: ... to this gap
+#: ... to this gap -- unless the guest is already within this angle (deg) of the heading of
+#: travel (the robot stopped in front of them: an e-stop, a guest who walked up), when the
+#: robot serves from where it is (``guest_ahead`` allows 60 degrees)
 BACK_OFF_TO_M = 0.5
+IN_FRONT_DEG = 50.0
 #: the approach counts once the robot moves towards the guest at least this fast (m/s)
 APPROACH_MPS = 0.03
+#: a guest seen (an unexplained echo) is remembered this long (s) ...
+SIGHTING_S = 120.0
+#: ... and an echo this near (m) to a remembered one is the same guest, seen again
+SIGHTING_MERGE_M = 0.6
+#: a remembered guest not seen again once the robot is this near its place (m) has gone
+SIGHTING_GONE_M = 0.6
 
 
 class SeekGuest(MotionLeaf):
@@ -44,18 +53,21 @@ class SeekGuest(MotionLeaf):
     echo point in the map frame; an echo farther than ``explained`` from every wall and
     object outline of the map is unexplained -- a person. Echoes within ``served_radius`` of
     a place this node found a guest at less than ``revisit`` seconds ago are ignored (that
-    guest has had its offer). Commands: while nothing is unexplained, a collision-free path
-    (as ``navigate``) to the part of the room it has seen least recently -- the map is cut
+    guest has had its offer). The others are remembered as guests seen (for 120 s, or until
+    the robot comes within 0.6 m of the place and sees nobody there). Commands: while nothing
+    is unexplained now, a collision-free path to the nearest guest remembered, else (as
+    ``navigate``) to the part of the room it has seen least recently -- the map is cut
     into 1 m cells, a cell counts as seen while it is within the IR's reach, and the next
     target is the free cell whose time unseen, less 20 s per metre away, is largest -- so
     the whole room is looked at in turn. Once an echo is unexplained, a velocity straight
     at it at the mission's speed (re-aimed when it moves by more than 10 degrees); a guest
-    already nearer than 0.4 m is first stepped back from (to 0.5 m, if the way back is
-    clear), so that the robot comes in towards them.
+    already nearer than 0.4 m is served from where the robot is if they are within 50
+    degrees of the heading of travel, else first stepped back from (to 0.5 m, if the way
+    back is clear), so that the robot comes in towards them.
 
     RUNNING while roaming or closing in; SUCCESS when the unexplained echo it heads for is
-    within ``dock_range`` and the robot is moving towards it (a ``dock``, ``guest_ahead``
-    and ``serve`` come next); FAILURE when the robot has no map.
+    within ``dock_range`` and the robot is moving towards it, or nearer than 0.4 m in front
+    (a ``dock``, ``guest_ahead`` and ``serve`` come next); FAILURE when the robot has no map.
     """
 
     TYPE = "seek_guest"
@@ -63,8 +75,8 @@ class SeekGuest(MotionLeaf):
     PARAMS = (
         Param("dock_range", "float", "m", 0.8, "SUCCESS when the guest is this close", min=0.05),
         Param("explained", "float", "m", 0.3, "echoes this near the map are furniture", min=0),
-        Param("served_radius", "float", "m", 1.0, "ignore echoes this near a served spot", min=0),
-        Param("revisit", "float", "s", 180.0, "... for this long after serving there", min=0),
+        Param("served_radius", "float", "m", 0.5, "ignore echoes this near a served spot", min=0),
+        Param("revisit", "float", "s", 600.0, "... for this long after serving there", min=0),
         Param("clearance", "float", "m", 0.15, "roaming paths keep this off the map", min=0),
         Param(
             "slosh_margin", "float", None, 0.5, "turn slosh limit (share of freeboard)", min=0.01
@@ -109,6 +121,9 @@ class SeekGuest(MotionLeaf):
         self.roam_estops = 0  # the run's e-stop count when that path was planned
         self.cells = np.zeros((0, 2))  # the free cells' centres (map frame)
         self.seen = np.zeros(0)  # when each cell was last within the IR's reach (s)
+        #: guests seen and not yet served: [x, y, when last seen] in the map frame
+        self.sightings: list[list[float]] = []
+        self.roam_sighting: list[float] | None = None  # the one the roaming path heads for
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
@@ -150,10 +165,15 @@ class SeekGuest(MotionLeaf):
         self.roam_tried_at = -math.inf
         self._frame = None
         run = self.run
-        if self.roam_cell is not None and run.estops > self.roam_estops:
-            # an e-stop cut the way to that cell short: someone stands there; try others first
-            self.seen[self.roam_cell] = run.clock.now()
+        if run.estops > self.roam_estops:
+            # an e-stop cut the way short: someone stands there; try other cells first, and
+            # the guest headed for is seen again if it is still there
+            if self.roam_cell is not None:
+                self.seen[self.roam_cell] = run.clock.now()
+            if self.roam_sighting is not None and self.roam_sighting in self.sightings:
+                self.sightings.remove(self.roam_sighting)
         self.roam_cell = None
+        self.roam_sighting = None
         super().initialise()
 
     def command(self) -> None:
@@ -195,6 +215,7 @@ class SeekGuest(MotionLeaf):
             here = self.nav_map.to_map(run.pose())
             self._look(here)
             echoes = self.unexplained()
+            self._remember(echoes, here)
             if echoes and not self.backing:
                 self.target = min(echoes, key=lambda p: math.dist(p, here))
         if self.target is not None:
@@ -216,6 +237,24 @@ class SeekGuest(MotionLeaf):
         reach = self.run.robot.radius_m + self.run.robot.ir.max_range_m
         d2 = ((self.cells - np.asarray(here)) ** 2).sum(axis=1)
         self.seen[d2 <= reach * reach] = self.run.clock.now()
+
+    def _remember(self, echoes: list[tuple[float, float]], here: tuple[float, float]) -> None:
+        """Keep the guests seen in this frame (``echoes``): an echo near a remembered guest
+        moves it there, the others are new; guests unseen for ``SIGHTING_S``, or not seen
+        again now that the robot is within ``SIGHTING_GONE_M`` of their place, are forgotten."""
+        now = self.run.clock.now()
+        kept = []
+        for s in self.sightings:
+            near = [e for e in echoes if math.dist(e, s[:2]) <= SIGHTING_MERGE_M]
+            if near:
+                s[0], s[1], s[2] = *min(near, key=lambda e: math.dist(e, s[:2])), now
+            elif now - s[2] > SIGHTING_S or math.dist(here, s[:2]) <= SIGHTING_GONE_M:
+                continue
+            kept.append(s)
+        for e in echoes:
+            if all(math.dist(e, s[:2]) > SIGHTING_MERGE_M for s in kept):
+                kept.append([e[0], e[1], now])
+        self.sightings = kept
 
     def _clear_towards(self, u: tuple[float, float], gap: float) -> bool:
         """Is the corridor towards the guest clear up to the guest (or ``CLEAR_START_M``)?"""
@@ -241,10 +280,14 @@ class SeekGuest(MotionLeaf):
                 self.aim = None
             return Status.RUNNING
         if gap <= self.dock_range_m and self._approaching(u):
-            self.served.append((*self.target, run.clock.now()))
+            self._found()
             run.emit("guest found")
             return Status.SUCCESS
         if self.aim is None and gap < BACK_OFF_GAP_M:
+            if self._in_front(u):
+                self._found()
+                run.emit("guest found in front")
+                return Status.SUCCESS
             return self._back_off(u, gap)
         if self.aim is None or u[0] * self.aim[0] + u[1] * self.aim[1] < math.cos(
             math.radians(10.0)
@@ -252,6 +295,7 @@ class SeekGuest(MotionLeaf):
             if not self._clear_towards(u, gap):
                 # someone else stands in the way: leave this guest for now and roam on
                 self.served.append((*self.target, run.clock.now() - self.revisit_s + BLOCKED_S))
+                self._forget_near(self.target)
                 self.target = None
                 self.follower = None  # roam on from where the robot stops
                 run.engine.stop("smooth")
@@ -261,6 +305,29 @@ class SeekGuest(MotionLeaf):
             speed = run.engine.limits.speed
             run.engine.velocity(speed * u[0], speed * u[1])
         return Status.RUNNING
+
+    def _found(self) -> None:
+        """The guest at the echo headed for is served: the place is left alone for
+        ``revisit``, and the guests remembered near it are forgotten."""
+        assert self.target is not None
+        self.served.append((*self.target, self.run.clock.now()))
+        self._forget_near(self.target)
+
+    def _forget_near(self, p: tuple[float, float]) -> None:
+        """The remembered guests within ``served_radius`` of ``p`` are left alone now."""
+        r = self.served_radius_m
+        self.sightings = [s for s in self.sightings if math.dist(s[:2], p) > r]
+
+    def _in_front(self, u: tuple[float, float]) -> bool:
+        """Is ``u`` within ``IN_FRONT_DEG`` of the heading of travel (False before any)?"""
+        heading = self.run.heading
+        if heading is None:
+            return False
+        n = math.hypot(*heading)
+        if n < 1e-9:
+            return False
+        cos = (heading[0] * u[0] + heading[1] * u[1]) / n
+        return cos >= math.cos(math.radians(IN_FRONT_DEG))
 
     def _approaching(self, u: tuple[float, float]) -> bool:
         """Is the robot moving towards the guest (along ``u``), so a stop now faces them?"""
@@ -279,6 +346,7 @@ class SeekGuest(MotionLeaf):
         if not (free == free and free >= step + 0.3):  # NaN: unknown, never taken
             assert self.target is not None
             self.served.append((*self.target, run.clock.now() - self.revisit_s + BLOCKED_S))
+            self._forget_near(self.target)
             self.target = None
             return Status.RUNNING
         x, y = run.motion.position
@@ -313,6 +381,9 @@ class SeekGuest(MotionLeaf):
             )
         if self.follower.step(run.engine, run.pose(), run.motion):
             self.follower = None  # there: roam on to the next point
+            if self.roam_sighting is not None and self.roam_sighting in self.sightings:
+                self.sightings.remove(self.roam_sighting)  # there, and nobody seen: gone
+            self.roam_sighting = None
         return Status.RUNNING
 
     def _roam_path(self) -> list[tuple[float, float]] | None:
@@ -326,6 +397,13 @@ class SeekGuest(MotionLeaf):
 
         ranges = run.obs.ranges if run.obs is not None else ()
         here = self.nav_map.to_map(run.pose())
+        self.roam_sighting = None
+        for s in sorted(self.sightings, key=lambda s: math.dist(s[:2], here))[:_TRIES]:
+            goal = planner.nearest_free((s[0], s[1]))
+            path = planner.plan(here, goal)
+            if path is not None and first_leg_clear(self._corridor(), ranges, path, CLEAR_START_M):
+                self.roam_cell, self.roam_sighting, self.roam_estops = None, s, run.estops
+                return path
         if len(self.cells):
             dist = np.sqrt(((self.cells - np.asarray(here)) ** 2).sum(axis=1))
             unseen = np.minimum(run.clock.now() - self.seen, 1e6)
