@@ -22,6 +22,10 @@ MISSION = MISSIONS / "hallway.yaml"
 WORLD = MISSIONS / "worlds" / "hallway.yaml"
 IR = ROBOTS / "ros2_ir.yaml"
 DT = 0.05  # the hallway mission's tick
+#: how late a tick of the realtime loop may start: the 20 Hz loop's p99 lateness target
+#: (docs/benchmarks.md, ROS 2 tick); the first zero goes out at a tick, and a busy machine
+#: starts a tick a millisecond late now and then
+LATE_S = 0.005
 
 
 def _run(tmp_path, profile, *extra):
@@ -71,9 +75,10 @@ def test_stale_odometry_stops_the_robot_within_max_age_and_a_tick(tmp_path, caps
     assert "/odom" in line and "no nav_msgs/msg/Odometry for" in line, line
     assert cut["speed"] > 0.0  # the robot was moving when the odometry fell silent
     assert commands[-1][2:] == (0.0, 0.0)
-    # the first zero after the odometry fell silent came within max_age + one tick
+    # the first zero after the odometry fell silent came within max_age + one tick (which
+    # may start up to LATE_S late)
     first_zero = next(t for t, _, vx, vy in commands if t > last_odom and vx == vy == 0.0)
-    assert first_zero - last_odom <= robot.ros.max_age_s + DT, first_zero - last_odom
+    assert first_zero - last_odom <= robot.ros.max_age_s + DT + LATE_S, first_zero - last_odom
     # nothing but zeros after it
     assert all(vx == vy == 0.0 for t, _, vx, vy in commands if t >= first_zero)
     s = json.loads(summary.read_text())
