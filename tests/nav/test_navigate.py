@@ -205,16 +205,19 @@ def test_the_nearest_spots_tried_are_spread_along_the_place():
     assert max(abs(g[0] - 6.0) for g in goals[:6]) >= 1.0
 
 
-def test_at_the_bar_between_two_guests_navigate_arrives_by_the_ir(run, tmp_path):
-    # the robot starts `gap` off the bar with a guest 10 cm from it on either side and the
-    # wall behind: no spot at the bar is free of the people seen, and no path starts clear,
-    # but the IR says the robot is at the bar -- so it is there, not blocked
+@pytest.mark.parametrize("short_m", [0.0, 0.1])
+def test_at_the_bar_between_two_guests_navigate_arrives_by_the_ir(run, tmp_path, short_m):
+    # the robot starts `gap` off the bar (or 10 cm farther) with a guest 10 cm from it on
+    # either side and the wall behind: no spot at the bar is free of the people seen, and no
+    # path starts clear, but the IR says the robot is at the bar -- so it is there (after
+    # closing the 10 cm straight at the bar), not blocked
+    y = 0.9 - short_m
     world = tmp_path / "bar.yaml"
     world.write_text(
-        "room: {width: 4, height: 1.9}\nrobot: {start: [2, 0.9]}\n"
+        f"room: {{width: 4, height: 1.9}}\nrobot: {{start: [2, {y:g}]}}\n"
         "objects:\n  - box: {name: bar, at: [2, 1.75], size: [4, 0.3]}\n"
-        "guests:\n  - stand: {at: [1.4, 0.9], radius: 0.25}\n"
-        "  - stand: {at: [2.6, 0.9], radius: 0.25}\n"
+        f"guests:\n  - stand: {{at: [1.4, {y:g}], radius: 0.25}}\n"
+        f"  - stand: {{at: [2.6, {y:g}], radius: 0.25}}\n"
     )
     ran = run(mission(tmp_path, "navigate: {to: bar, blocked_timeout: 10 s}", world, 60))
     s = ran.summary
@@ -223,6 +226,8 @@ def test_at_the_bar_between_two_guests_navigate_arrives_by_the_ir(run, tmp_path)
     assert any("navigate: at bar by the IR" in e for e in events)
     assert not any("no free path for" in e for e in events)
     assert s["sim_time_s"] < 5.0
+    gap = 1.6 - (y + s["true_final_pose"][1]) - 0.25  # the bar's front edge to the rim
+    assert gap == pytest.approx(0.45, abs=0.03)
 
 
 def test_a_point_is_not_measured_with_the_ir(run, tmp_path):

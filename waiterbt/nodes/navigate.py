@@ -215,11 +215,18 @@ class Navigate(MotionLeaf):
             self.follower = None
             run.engine.stop("smooth")
             return
-        if path is None and self._there_by_ir():
+        there = self._there_by_ir() if path is None else None
+        if there is not None:
             run.emit(f"navigate: at {self._label()} by the IR")
             self.follower = None
-            self.arrived = True
-            run.engine.stop("smooth")
+            u, short = there
+            if short > CLOSE_MIN_M:  # a little farther than gap: close that, straight at it
+                x, y = run.motion.position
+                run.engine.move_to(x + short * u[0], y + short * u[1])
+                self.closing = True
+            else:
+                self.arrived = True
+                run.engine.stop("smooth")
             return
         if path is None:
             if self.no_path_since is None:
@@ -348,20 +355,24 @@ class Navigate(MotionLeaf):
             return None
         return u, float(r), p, cosines[i]
 
-    def _there_by_ir(self) -> bool:
-        """Already at the named place: the sensor facing it puts the robot's rim within
-        ``ARRIVED_M`` of ``gap`` from it, and the belief to within ``ARRIVED_BELIEF_M`` (so
-        the echo is the place, not someone in front of it). A robot that drifted to the bar
-        with guests on both sides has nowhere left to plan to, and is there all the same."""
+    def _there_by_ir(self) -> tuple[tuple[float, float], float] | None:
+        """Already at the named place? The sensor facing it puts the robot's rim within
+        ``ARRIVED_M`` of ``gap`` from it, and the belief agrees to within
+        ``ARRIVED_BELIEF_M`` (so the echo is the place, not someone in front of it). A robot
+        that drifted to the bar with guests on both sides has nowhere left to plan to, and is
+        there all the same. Returns the way to the place and how much farther than ``gap``
+        the IR puts it (m; at most ``ARRIVED_M``, below zero when nearer), or None."""
         facing = self._facing()
         if facing is None:
-            return False
-        _, r, p, cos = facing
+            return None
+        u, r, p, cos = facing
         radius = self.run.robot.radius_m
         seen = (radius + r) * cos - radius  # rim to the place along the way to it, by the IR
         believed = (radius + p) * cos - radius  # ... by the map from the belief
         gap = self.gap_m
-        return abs(seen - gap) <= ARRIVED_M and abs(believed - gap) <= ARRIVED_BELIEF_M
+        if abs(seen - gap) <= ARRIVED_M and abs(believed - gap) <= ARRIVED_BELIEF_M:
+            return u, seen - gap
+        return None
 
     def _close_by_ir(self) -> bool:
         """At rest by the belief at a named place the IR can see: compare the sensor facing
