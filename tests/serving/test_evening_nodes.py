@@ -110,15 +110,20 @@ def test_guest_ahead_does_not_take_the_furniture_for_a_guest(run, tmp_path):
     assert ran.summary["end"]["node"] == "Guest Ahead"
 
 
+def one_offer_in_front(ran) -> list[str]:
+    """Assert the run succeeded with one offer, no wasted dock and no collision; its events."""
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    assert (s["offers"], s["wasted_docks"]) == (1, 0)
+    return [e for e in ran.trace["event"] if e]
+
+
 def test_seek_guest_steps_back_from_a_guest_too_near_and_comes_in_towards_them(run, tmp_path):
     # a guest 0.2 m east of the start (rim to rim): seek_guest steps back west, then comes in
     # east towards them, so the serve is an offer in front of the robot
     tree = "  sequence: [seek_guest: {dock_range: 0.8}, dock, guest_ahead, serve: {seconds: 1}]"
     ran = run(write(tmp_path, tree, "  - stand: {at: [1.7, 1], radius: 0.25}"))
-    s = ran.summary
-    assert s["status"] == "success" and s["collisions"] == 0
-    assert (s["offers"], s["wasted_docks"]) == (1, 0)
-    events = [e for e in ran.trace["event"] if e]
+    events = one_offer_in_front(ran)
     assert any("step back" in e for e in events)
     first = next(i for i, e in enumerate(ran.trace["event"]) if "step back" in e)
     assert min(ran.trace["x"][first:]) < -0.05  # it did go west first
@@ -185,9 +190,6 @@ def test_a_guest_already_in_front_is_served_from_where_the_robot_stands(run, tmp
         " serve: {seconds: 1}]"
     )
     ran = run(write(tmp_path, tree, "  - stand: {at: [2.25, 1.2], radius: 0.25}"))
-    s = ran.summary
-    assert s["status"] == "success" and s["collisions"] == 0
-    assert (s["offers"], s["wasted_docks"]) == (1, 0)
-    events = [e for e in ran.trace["event"] if e]
+    events = one_offer_in_front(ran)
     assert any("guest found in front" in e for e in events)
     assert not any("step back" in e for e in events)

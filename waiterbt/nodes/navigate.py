@@ -141,8 +141,7 @@ class Navigate(MotionLeaf):
         self.held_since: float | None = None
         self.no_path_since: float | None = None  # waiting for a way on since (mission s)
         self.planned_at = 0.0
-        self.closing = False  # the last, IR-measured short move to a named place
-        self.arrived = False  # no path, but the IR says the robot is at the place already
+        self.closing = False  # the last, IR-measured short move (or stop) at a named place
         self.detour_since: float | None = None  # waiting for people to clear the short way
         self.aside = False  # following a step aside (hemmed in), not a path to the place
         self.expected: Any = None  # the IR ranges the map predicts (arriving by the IR)
@@ -184,7 +183,6 @@ class Navigate(MotionLeaf):
         self.no_path_since = None
         self.follower = None
         self.closing = False
-        self.arrived = False
         self.detour_since = None
         super().initialise()
 
@@ -211,6 +209,7 @@ class Navigate(MotionLeaf):
                 break
         self.planned_at = run.clock.now()
         self.aside = False
+        self.closing = False  # planned afresh (after a hold, too): not the last move any more
         if path is not None and self._wait_out_detour(planner, here, path):
             self.follower = None
             run.engine.stop("smooth")
@@ -221,12 +220,10 @@ class Navigate(MotionLeaf):
             self.follower = None
             u, short = there
             if short > CLOSE_MIN_M:  # a little farther than gap: close that, straight at it
-                x, y = run.motion.position
-                run.engine.move_to(x + short * u[0], y + short * u[1])
-                self.closing = True
+                self._close(u, short)
             else:
-                self.arrived = True
                 run.engine.stop("smooth")
+                self.closing = True
             return
         if path is None:
             if self.no_path_since is None:
@@ -272,7 +269,7 @@ class Navigate(MotionLeaf):
         return super().update()
 
     def progress(self) -> Status:
-        if self.arrived:
+        if self.closing:  # the last short move (or stop) at the place: done once at rest
             return self.settled()
         run = self.run
         now = run.clock.now()
@@ -286,8 +283,6 @@ class Navigate(MotionLeaf):
             if now - self.planned_at >= REPLAN_S - 1e-9:
                 self.command()
             return Status.RUNNING
-        if self.closing:
-            return self.settled()
         if self.follower.step(run.engine, run.pose(), run.motion):
             if self.aside:  # stepped aside: plan again from here
                 self.command()
@@ -318,11 +313,15 @@ class Navigate(MotionLeaf):
             self.run.emit(f"navigate: people in the way to {self._label()}; waiting")
         return now - self.detour_since < DETOUR_WAIT_S - 1e-9
 
-    def _facing(self) -> tuple[tuple[float, float], float, float, float] | None:
+    def _facing(self) -> tuple[tuple[float, float], float, float, float, float] | None:
         """The sensor facing the named place: the unit vector ``u`` to the place's nearest
-        point, and that sensor's reading, the reading the map predicts from the belief (m)
-        and its cosine to ``u``; None when the place is black or a point, or no sensor is
-        within ``FACING_DEG`` of ``u`` with a reading, or the place is beyond the IR."""
+        point and the distance ``d`` to it from the belief's centre, and that sensor's
+        reading, the reading the map predicts from the belief (m) and its cosine to ``u``;
+        None when the place is black or a point, or no sensor is within ``FACING_DEG`` of
+        ``u`` with a reading, or the place is beyond the IR. ``(reading - predicted) * cos``
+        is how much farther the place truly is than the belief says: the sensor's cone
+        returns its nearest echo, not the one along its axis, and comparing with the
+        prediction (the same cone) cancels that, where the reading alone would not."""
         run = self.run
         place = self.nav_map.place(self.to) if isinstance(self.to, str) else None
         if place is None or getattr(place, "black", False) or run.obs is None:
@@ -353,7 +352,7 @@ class Navigate(MotionLeaf):
         ok = math.isfinite(r) and r > 0 and p <= run.robot.ir.max_range_m
         if not ok or cosines[i] < math.cos(math.radians(FACING_DEG)):
             return None
-        return u, float(r), p, cosines[i]
+        return u, d, float(r), p, cosines[i]
 
     def _there_by_ir(self) -> tuple[tuple[float, float], float] | None:
         """Already at the named place? The sensor facing it puts the robot's rim within
@@ -365,10 +364,9 @@ class Navigate(MotionLeaf):
         facing = self._facing()
         if facing is None:
             return None
-        u, r, p, cos = facing
-        radius = self.run.robot.radius_m
-        seen = (radius + r) * cos - radius  # rim to the place along the way to it, by the IR
-        believed = (radius + p) * cos - radius  # ... by the map from the belief
+        u, d, r, p, cos = facing
+        believed = d - self.run.robot.radius_m  # rim to the place, by the belief
+        seen = believed + (r - p) * cos  # ... and by the IR
         gap = self.gap_m
         if abs(seen - gap) <= ARRIVED_M and abs(believed - gap) <= ARRIVED_BELIEF_M:
             return u, seen - gap
@@ -387,18 +385,22 @@ class Navigate(MotionLeaf):
         if facing is None:
             return False
         run = self.run
-        u, r, p, cos = facing
+        u, _, r, p, cos = facing
         off = (r - p) * cos
         if abs(off) <= CLOSE_MIN_M:
             return False
         if abs(off) > CLOSE_MAX_M or off < -CLOSE_BACK_MAX_M:
             run.emit(f"navigate: something {off * 100:+.0f} cm off before {self._label()}")
             return False
-        x, y = run.motion.position
-        run.engine.move_to(x + off * u[0], y + off * u[1])
         run.emit(f"navigate: the IR puts {self._label()} {off * 100:+.0f} cm off; closing")
-        self.closing = True
+        self._close(u, off)
         return True
+
+    def _close(self, u: tuple[float, float], off: float) -> None:
+        """Start the last short move: ``off`` metres along ``u`` (towards the place)."""
+        x, y = self.run.motion.position
+        self.run.engine.move_to(x + off * u[0], y + off * u[1])
+        self.closing = True
 
     def _label(self) -> str:
         if isinstance(self.to, str):

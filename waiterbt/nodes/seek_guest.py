@@ -294,8 +294,7 @@ class SeekGuest(MotionLeaf):
         ):
             if not self._clear_towards(u, gap):
                 # someone else stands in the way: leave this guest for now and roam on
-                self.served.append((*self.target, run.clock.now() - self.revisit_s + BLOCKED_S))
-                self._forget_near(self.target)
+                self._leave_alone(BLOCKED_S)
                 self.target = None
                 self.follower = None  # roam on from where the robot stops
                 run.engine.stop("smooth")
@@ -308,13 +307,16 @@ class SeekGuest(MotionLeaf):
 
     def _found(self) -> None:
         """The guest at the echo headed for is served: the place is left alone for
-        ``revisit``, and the guests remembered near it are forgotten."""
-        assert self.target is not None
-        self.served.append((*self.target, self.run.clock.now()))
-        self._forget_near(self.target)
+        ``revisit``."""
+        self._leave_alone(self.revisit_s)
 
-    def _forget_near(self, p: tuple[float, float]) -> None:
-        """The remembered guests within ``served_radius`` of ``p`` are left alone now."""
+    def _leave_alone(self, for_s: float) -> None:
+        """Ignore echoes within ``served_radius`` of the echo headed for, for ``for_s``
+        seconds (the served list keeps places for ``revisit``: the entry is dated so that it
+        lapses then), and forget the guests remembered there."""
+        assert self.target is not None
+        p = self.target
+        self.served.append((*p, self.run.clock.now() - self.revisit_s + for_s))
         r = self.served_radius_m
         self.sightings = [s for s in self.sightings if math.dist(s[:2], p) > r]
 
@@ -344,9 +346,7 @@ class SeekGuest(MotionLeaf):
         step = BACK_OFF_TO_M - gap
         free = self._corridor().clearance(run.obs.ranges, -u[0], -u[1]) if run.obs else math.nan
         if not (free == free and free >= step + 0.3):  # NaN: unknown, never taken
-            assert self.target is not None
-            self.served.append((*self.target, run.clock.now() - self.revisit_s + BLOCKED_S))
-            self._forget_near(self.target)
+            self._leave_alone(BLOCKED_S)
             self.target = None
             return Status.RUNNING
         x, y = run.motion.position
