@@ -11,12 +11,24 @@ import pytest
 
 from waiterbt.core.errors import InvalidFile, UsageError
 from waiterbt.mission import load_mission
+from waiterbt.runtime.outcome import EXIT_CODES
 from waiterbt.runtime.runner import RunOptions, run_mission
-from waiterbt.tools.sweep import CSV_FIELDS, RunJob, parse_seeds, plan_sweep, run_job, run_sweep
+from waiterbt.tools.sweep import (
+    CSV_FIELDS,
+    RunJob,
+    RunRecord,
+    SweepPlan,
+    SweepResult,
+    parse_seeds,
+    plan_sweep,
+    run_job,
+    run_sweep,
+)
 
 ROOT = Path(__file__).parent.parent
 COCKTAIL = ROOT / "missions" / "cocktail.yaml"
 RANDOM = ROOT / "missions" / "worlds" / "ballroom_random.yaml"
+BALLROOM = ROOT / "missions" / "worlds" / "ballroom.yaml"
 UNSAFE = ROOT / "tests" / "sweep" / "unsafe.yaml"
 DURATION_S = 30.0
 SEEDS = list(range(20))
@@ -58,6 +70,9 @@ def test_local_sweep_gives_exactly_the_one_by_one_summaries(plan, one_by_one, tm
     result = run_sweep(plan, workers=2, out=str(out))
     assert not result.interrupted
     assert result.where == "2 local workers"
+    # every evening ran its 30 s out: a success, so the sweep is one
+    assert {r.summary["status"] for r in result.records} == {"completed"}
+    assert result.exit_code == 0 and result.not_successes == []
     got = {r.seed: _comparable(r.summary) for r in result.records}
     assert got == one_by_one
     assert len({json.dumps(s, sort_keys=True) for s in got.values()}) == len(SEEDS)
@@ -105,6 +120,75 @@ def test_an_unsafe_mission_fails_the_gate_and_names_seeds_that_replay(tmp_path):
     assert replayed["status"] == "collided" == rows[collided]["status"]
     assert replayed["collisions"] == 1 == int(rows[collided]["collisions"])
     assert "unsafe: collided after " in replay.stderr and " in '" in replay.stderr
+
+
+HELD = f"""\
+mission: held route
+world: {BALLROOM}
+tree:
+  selector:
+    - estop_guard: {{range: 0.3, mode: resume}}
+    - sequence:
+        - move: {{to: [0, 1.4]}}
+"""
+
+
+def test_a_sweep_whose_runs_are_held_is_no_success_and_names_them(tmp_path):
+    # the route of tests/test_outcomes.py: the guard holds the robot short of a target 6 cm
+    # from a guest, and after 60 s without progress the run ends held -- no collision, no
+    # spill, yet not a success, so the gate fails and each run is named with its replay
+    mission = tmp_path / "held.yaml"
+    mission.write_text(HELD)
+    summary = tmp_path / "sweep.json"
+    args = ["--workers", "2", "--summary", summary, "--quiet"]
+    proc = _cli("sweep", mission, "--seeds", "2", *args)
+    assert proc.returncode == 1, proc.stderr
+    assert proc.stdout.splitlines() == [
+        f"not a success: seed {seed}: held; replay: waiterbt run {mission} --seed {seed}"
+        for seed in (0, 1)
+    ]
+    s = json.loads(summary.read_text())
+    assert s["status"] == {"held": 2} and s["outcomes"]["held"] == 2
+    assert s["incidents"] == []
+    assert s["not_a_success"] == [
+        {
+            "seed": seed,
+            "world": None,
+            "status": "held",
+            "replay": f"waiterbt run {mission} --seed {seed}",
+        }
+        for seed in (0, 1)
+    ]
+    replay = _cli("run", mission, "--seed", 1, "--quiet")
+    assert replay.returncode == EXIT_CODES["held"] == 6, replay.stderr
+
+
+def _result(*statuses: str, interrupted: bool = False) -> SweepResult:
+    plan = SweepPlan("m.yaml", "m", list(range(len(statuses))), [None], None, [])
+    records = [
+        RunRecord(
+            seed,
+            None,
+            {
+                "status": status,
+                "collisions": int(status == "collided"),
+                "spilled": status == "spilled",
+            },
+        )
+        for seed, status in enumerate(statuses)
+    ]
+    return SweepResult(plan, records, interrupted)
+
+
+@pytest.mark.parametrize("status", [*sorted(set(EXIT_CODES) - {"success", "completed"}), "new"])
+def test_one_run_that_is_not_a_success_fails_the_sweep(status):
+    # every status but the two `waiterbt run` exits 0 with (docs/outcomes.md), and one this
+    # sweep does not know of, fails the sweep; Ctrl-C still wins
+    assert _result("success", "completed").exit_code == 0
+    result = _result("completed", status, "success")
+    assert result.exit_code == 1
+    assert [(r.seed, r.summary["status"]) for r in result.not_successes] == [(1, status)]
+    assert _result("completed", status, interrupted=True).exit_code == 130
 
 
 def test_a_sweep_stopped_part_way_keeps_the_finished_rows(plan, one_by_one, tmp_path):

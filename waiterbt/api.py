@@ -352,7 +352,8 @@ def sweep(
 
     Returns:
         A :class:`waiterbt.tools.sweep.SweepResult`: ``records`` (one summary dict per run),
-        ``summary()`` (the aggregates) and ``exit_code`` (1 if any run collided or spilled).
+        ``summary()`` (the aggregates) and ``exit_code`` (1 if any run was not a success:
+        it collided, spilled, was held, failed ...; 130 interrupted; else 0).
 
     Raises:
         InvalidFile: a mission, world or robot file has errors (checked before any run).

@@ -30,7 +30,7 @@ COMMANDS = {
     "plot": ("plot", "plot a trace: velocity, IR and the path (needs the 'plot' extra)"),
     "probe": ("probe", "bring-up: read the IR array or ping the wheel servos"),
     "tune": ("tune", "find the fastest spill-safe acceleration and jerk for a mission"),
-    "sweep": ("sweep", "run a mission over many seeds and worlds and gate on safety"),
+    "sweep": ("sweep", "run a mission over many seeds and worlds; fail unless every run succeeds"),
     "export": ("export", "write a mission as BehaviorTree.CPP v4 XML (Groot2)"),
     "import": ("importxml", "read a BehaviorTree.CPP v4 XML tree as a mission"),
     "schema": ("schema", "print the JSON Schema of mission, world or robot files"),

@@ -1,4 +1,4 @@
-"""Run a mission in the simulator over many seeds (and worlds) in parallel, and gate on safety.
+"""Run a mission in the simulator over many seeds (and worlds) in parallel, and gate on them.
 
 Every (seed, world) pair is one run, done exactly as ``waiterbt run MISSION --seed S
 [--world W] [--duration D]`` would do it; a randomised world is a different evening per seed.
@@ -6,9 +6,11 @@ Runs go to one worker process per core (``--workers``) or to a Dask cluster
 (``--scheduler tcp://HOST:PORT``, needs the 'cluster' extra). Each finished run is one row of
 ``--out`` (CSV); ``--summary`` gets the aggregates as JSON.
 
-Exit codes: 0 no run collided or spilled, 1 at least one did (each is listed with the command
-that replays it), 2 a bad mission/world/robot file or option (checked before any run starts),
-130 interrupted by Ctrl-C (the finished rows are kept).
+Exit codes: 0 every run was a success (``success`` or ``completed``, as ``waiterbt run`` exits
+0); 1 at least one was not: it collided or spilled (an ``incident:`` line), or it ended held,
+failed, faulted or in any other status (a ``not a success:`` line), each listed with the
+command that replays it; 2 a bad mission/world/robot file or option (checked before any run
+starts); 130 interrupted by Ctrl-C (the finished rows are kept).
 """
 
 from __future__ import annotations
@@ -69,12 +71,16 @@ def run(args: argparse.Namespace) -> int:
         Path(args.summary).write_text(json.dumps(summary, indent=2) + "\n", encoding="utf-8")
     if not args.quiet:
         print(report(summary))
-    for record in result.incidents:
+    for record in result.not_successes:
         s = record.summary
+        replay = result.replay(record)
+        if not record.incident:
+            print(f"not a success: seed {record.seed}: {s['status']}; replay: {replay}")
+            continue
         what = f"{s['collisions']} collision{'s' if s['collisions'] != 1 else ''}"
         if s["spilled"]:
             what = "spilled" if not s["collisions"] else what + ", spilled"
-        print(f"incident: seed {record.seed}: {what}; replay: {result.replay(record)}")
+        print(f"incident: seed {record.seed}: {what}; replay: {replay}")
     if result.interrupted:
         where = f"results in {args.out}" if args.out else "no --out file"
         planned = len(plan.jobs)

@@ -12,6 +12,10 @@ Every job is run by :func:`run_job` exactly as ``waiterbt run MISSION --seed S [
 options, so each row's summary equals that command's (``wall_time_s`` aside). Workers read
 the mission, world and robot files at the client's (absolute) paths; each job carries the
 files' SHA-256 digests and a worker whose copy differs refuses the job.
+
+A sweep succeeds (:attr:`SweepResult.exit_code` 0) only when every run does: a run that
+collided, spilled, was held, failed, faulted or ended in any other status but ``success`` or
+``completed`` (the statuses ``waiterbt run`` exits 0 with, ``docs/outcomes.md``) makes it 1.
 """
 
 from __future__ import annotations
@@ -31,6 +35,7 @@ from typing import IO, Any
 
 from waiterbt.bt.registry import Registry
 from waiterbt.core.errors import Diagnostics, UsageError, WaiterbtError
+from waiterbt.runtime.outcome import EXIT_CODES
 from waiterbt.tools.stats import aggregate
 
 #: the results CSV: one row per run, in the order runs finish ("world" empty: the mission's)
@@ -93,6 +98,12 @@ class RunRecord:
     def incident(self) -> bool:
         return self.summary["collisions"] > 0 or bool(self.summary["spilled"])
 
+    @property
+    def success(self) -> bool:
+        """It ended in a status ``waiterbt run`` exits 0 with (``success``, ``completed``)
+        and neither collided nor spilled."""
+        return EXIT_CODES.get(self.summary["status"]) == 0 and not self.incident
+
 
 @dataclass
 class SweepPlan:
@@ -117,9 +128,15 @@ class SweepResult:
         return sorted((r for r in self.records if r.incident), key=_order)
 
     @property
+    def not_successes(self) -> list[RunRecord]:
+        """Every run that is not a success (the incidents among them), by world and seed."""
+        return sorted((r for r in self.records if not r.success), key=_order)
+
+    @property
     def exit_code(self) -> int:
-        """130 interrupted, 1 if any run collided or spilled, else 0."""
-        return 130 if self.interrupted else 1 if self.incidents else 0
+        """130 interrupted, 1 if any run is not a success (collided, spilled, held, failed
+        ...), else 0."""
+        return 130 if self.interrupted else 1 if self.not_successes else 0
 
     def replay(self, record: RunRecord) -> str:
         """The ``waiterbt run`` command that replays one run."""
@@ -131,7 +148,8 @@ class SweepResult:
         return shlex.join(words)
 
     def summary(self) -> dict[str, Any]:
-        """The sweep's JSON summary: what was run, the aggregates and every incident."""
+        """The sweep's JSON summary: what was run, the aggregates, every incident and every
+        run that is not a success."""
         done = len(self.records)
         out: dict[str, Any] = {
             "mission": self.plan.mission_name,
@@ -155,6 +173,15 @@ class SweepResult:
                 "replay": self.replay(r),
             }
             for r in self.incidents
+        ]
+        out["not_a_success"] = [
+            {
+                "seed": r.seed,
+                "world": r.world,
+                "status": r.summary["status"],
+                "replay": self.replay(r),
+            }
+            for r in self.not_successes
         ]
         return out
 
