@@ -85,6 +85,11 @@ def test_local_sweep_gives_exactly_the_one_by_one_summaries(plan, one_by_one, tm
         assert int(row["collisions"]) == s["collisions"]
         assert float(row["distance_m"]) == s["distance_m"]
         assert [float(row["true_x"]), float(row["true_y"])] == s["true_final_pose"]
+        # the guests present, so the share offered is guests_offered / guests; no guest comes
+        # late or leaves in ballroom_random, so the summary has no guests_total: blank
+        assert int(row["guests"]) == s["guests"] > 0
+        assert int(row["guests_offered"]) == s["guests_offered"]
+        assert "guests_total" not in s and row["guests_total"] == ""
 
 
 def test_dask_cluster_sweep_gives_the_same_results(plan, one_by_one):
@@ -229,6 +234,25 @@ def test_ctrl_c_leaves_a_valid_csv_and_says_how_far_it_got(tmp_path):
     assert f"interrupted after {len(rows)} of 300 runs; results in {out}" in stderr
     assert all(r["status"] == "completed" and float(r["sim_time_s"]) >= 30 for r in rows)
     assert f"{len(rows)} of 300 runs" in stdout
+
+
+def test_the_csv_has_the_guests_present_and_every_guest_of_the_world(tmp_path):
+    # one guest there from the start, one coming in after the 5 s run: guests 1 of 2
+    (tmp_path / "w.yaml").write_text(
+        "room: {width: 6, height: 5}\nrobot: {start: [1, 1]}\nguests:\n"
+        "  - stand: {at: [3, 3]}\n  - stand: {at: [5, 4], arrive: 1 min}\n"
+    )
+    mission = tmp_path / "m.yaml"
+    mission.write_text(
+        "mission: late guest\nworld: w.yaml\nduration: 5\ntree: {wait: {seconds: 10}}\n"
+    )
+    out = tmp_path / "results.csv"
+    result = run_sweep(plan_sweep(str(mission), [0]), workers=1, out=str(out))
+    assert result.exit_code == 0
+    s = run_mission(load_mission(mission), RunOptions(seed=0)).summary
+    assert (s["status"], s["guests"], s["guests_total"]) == ("completed", 1, 2)
+    [row] = csv.DictReader(out.open())
+    assert (int(row["guests"]), int(row["guests_total"])) == (1, 2)
 
 
 def test_bad_usage_and_bad_files_exit_2_before_any_run(tmp_path):

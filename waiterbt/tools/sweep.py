@@ -62,6 +62,8 @@ CSV_FIELDS = (
     "true_distance_m",
     "true_x",
     "true_y",
+    "guests",
+    "guests_total",
     "serves",
     "offers",
     "guests_offered",
