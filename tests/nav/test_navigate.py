@@ -273,3 +273,36 @@ def test_people_in_the_short_way_are_waited_for_before_a_long_way_round(run, tmp
     events = [e for e in ran.trace["event"] if e]
     assert any("navigate: people in the way to (5 3); waiting" in e for e in events)
     assert s["distance_m"] < 3.5  # the straight 3 m, not the 6.4 m round the boxes
+
+
+STUCK = """\
+mission: stuck
+duration: 60
+limits: {{speed: 0.3, accel: 0.3, jerk: 0.5, emergency: {{accel: 1.0, jerk: 5.0}}}}
+world: {world}
+tree:
+  repeat:
+    child:
+      selector:
+        - estop_guard: {{range: 0.3, keep_out: [[[-0.25, 0.6], [0.25, 0.7]]]}}
+        - navigate: {{to: [6.0, 1.8]}}
+"""
+
+
+def test_a_navigate_e_stopped_at_every_start_waits_longer_each_time_then_fails(run, tmp_path):
+    # a keep-out box (a glass screen the IR cannot see, missing from the map) lies across
+    # the only path navigate plans: every start ends in an e-stop 0.3 m short of it, and the
+    # restart mode starts navigate over where it stood. It waits at rest 1, 2, 4, 8 s before
+    # moving again and fails once stuck for blocked_timeout (20 s), rather than e-stopping
+    # every few ticks until the runner calls the run held
+    path = tmp_path / "stuck.yaml"
+    path.write_text(STUCK.format(world=EMPTY_BALLROOM))
+    ran = run(str(path))
+    s = ran.summary
+    assert s["status"] == "failure" and s["collisions"] == 0
+    events = [e for e in ran.trace["event"] if e]
+    waits = [e for e in events if "e-stopped again where it started; waiting" in e]
+    assert [w.split("waiting ")[1].split(";")[0] for w in waits[:4]] == ["1 s", "2 s", "4 s", "8 s"]
+    assert any("navigate: stuck for 20 s" in e for e in events)
+    assert 4 <= s["estops"] <= 8
+    assert s["sim_time_s"] < 30

@@ -44,6 +44,13 @@ FACING_DEG = 25.0
 #: goal (m) is taken only after waiting ``DETOUR_WAIT_S`` (s) for them to move out of the way
 DETOUR_M = 2.0
 DETOUR_WAIT_S = 3.0
+#: started again by an e-stop within this (m) of where the last start was, navigate is stuck
+#: among people: it waits at rest before it moves again, twice as long each time from
+#: ``STUCK_WAIT_S`` up to ``STUCK_WAIT_MAX_S`` (s), and fails once it has been stuck so for
+#: ``blocked_timeout`` (docs/navigation.md#e-stopped-at-every-start)
+STUCK_M = 0.1
+STUCK_WAIT_S = 1.0
+STUCK_WAIT_MAX_S = 8.0
 #: no free path, but the IR puts the robot's rim within this of ``gap`` from the place, and
 #: the belief within ``ARRIVED_BELIEF_M``: it is there (m)
 ARRIVED_M = 0.12
@@ -145,6 +152,13 @@ class Navigate(MotionLeaf):
         self.detour_since: float | None = None  # waiting for people to clear the short way
         self.aside = False  # following a step aside (hemmed in), not a path to the place
         self.expected: Any = None  # the IR ranges the map predicts (arriving by the IR)
+        #: where (belief), when and at which e-stop count this node last started, how many
+        #: starts in a row an e-stop has cut short there, and since when (stuck among people)
+        self.started: tuple[float, float] | None = None
+        self.started_at = 0.0
+        self.started_estops = 0
+        self.stuck = 0
+        self.stuck_since: float | None = None
 
     def planner_static(self) -> PathPlanner:
         """The map's own planner (without the people seen now), built once."""
@@ -184,11 +198,35 @@ class Navigate(MotionLeaf):
         self.follower = None
         self.closing = False
         self.detour_since = None
+        run = self.run
+        here = run.pose()
+        last = self.started
+        if (
+            run.estops > self.started_estops
+            and last is not None
+            and math.dist(here, last) < STUCK_M
+        ):
+            self.stuck += 1  # an e-stop started it over where it started last time
+            if self.stuck_since is None:
+                self.stuck_since = self.started_at
+        else:
+            self.stuck, self.stuck_since = 0, None
+        self.started, self.started_at, self.started_estops = here, run.clock.now(), run.estops
         super().initialise()
 
     def command(self) -> None:
         """Plan from the robot's belief and start following (again, after a hold)."""
         run = self.run
+        if self.stuck and self.follower is None and self.no_path_since is None:
+            wait = min(STUCK_WAIT_S * 2 ** (self.stuck - 1), STUCK_WAIT_MAX_S)
+            if run.clock.now() - self.started_at < wait - 1e-9:
+                # stuck (among people): stand still a while before trying to move again
+                if self.planned_at < self.started_at:
+                    run.emit(f"navigate: e-stopped again where it started; waiting {wait:g} s")
+                self.planned_at = run.clock.now()
+                self.follower = None
+                run.engine.stop("smooth")
+                return
         nav_map = self.nav_map
         planner = self._planner()
         here = nav_map.to_map(run.pose())
@@ -273,6 +311,11 @@ class Navigate(MotionLeaf):
             return self.settled()
         run = self.run
         now = run.clock.now()
+        if self.stuck_since is not None and now - self.stuck_since >= self.blocked_timeout_s:
+            run.emit(f"navigate: stuck for {self.blocked_timeout_s:g} s")
+            self.feedback_message = "stuck: e-stopped at every start"
+            self.stuck, self.stuck_since = 0, None
+            return Status.FAILURE
         since = self.no_path_since
         waiting = self.follower is None or self.aside
         if since is not None and waiting and now - since >= self.blocked_timeout_s - 1e-9:
