@@ -46,6 +46,7 @@ def test_serves_offers_wasted_docks_drinks_and_waits():
     # guest 2 was never offered one: it waited the whole 100 s; guest 1 waited 80 s since 20 s
     assert m["longest_wait_s"] == pytest.approx(100.0)
     assert m["guests_offered_per_hour"] == pytest.approx(2 * 36.0)
+    assert s.offers_to == [2, 1, 0]  # one each in the serve to two, one more for guest 0
     s.serve(100.0, [2])
     assert s.metrics(120.0)["longest_wait_s"] == pytest.approx(100.0)
     assert s.metrics(190.0)["longest_wait_s"] == pytest.approx(190.0 - 20.0)

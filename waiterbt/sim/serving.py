@@ -71,6 +71,8 @@ class Serving:
         self.empty = 0  # serves with guests in reach but no glass on the tray
         self.restocks = 0
         self.offered: set[int] = set()
+        #: how many offers each guest has had (a serve to several guests is one each)
+        self.offers_to: list[int] = [0] * n
         #: comings and goings are followed (else everyone is there from start to end)
         self.scheduled = present is not None
         #: each guest's open wait began then (s); None: the guest is not in the room
@@ -130,6 +132,7 @@ class Serving:
             self._longest_closed = max(self._longest_closed, t_s - last)
             self._last_offer[g] = t_s
             self.offered.add(g)
+            self.offers_to[g] += 1
             if self.rng.random() < self.thirst[g]:
                 self.drinks += 1
                 events.append("drink taken")
