@@ -12,7 +12,7 @@ from waiterbt.core.errors import InvalidFile
 from waiterbt.mission import load_mission
 from waiterbt.motion.slosh import Glass, slosh_jerk
 from waiterbt.robot.profile import DEFAULT
-from waiterbt.tools.tune import trial, tune, write_limits
+from waiterbt.tools.tune import rebase_paths, trial, tune, write_limits
 
 SHORT = """\
 # a short route for the tests
@@ -116,6 +116,40 @@ def test_write_raises_the_emergency_limits_in_every_style():
         absent
         == "mission: m\nlimits: {accel: 2, jerk: 9, emergency: {accel: 2, jerk: 9}}\ntree: x\n"
     )
+
+
+def test_rebase_paths_names_the_same_files_from_another_folder(tmp_path):
+    src = tmp_path / "missions"
+    (src / "worlds").mkdir(parents=True)
+    (src / "worlds" / "hall.yaml").write_text("room: {width: 4, height: 3}\n")
+    (src / "parts.yaml").write_text("define: {}\n")
+    text = (
+        "mission: m  # keep\nrobot: esther\nworld: worlds/hall.yaml\n"
+        "include: [parts.yaml]\ntree: x\n"
+    )
+    out = rebase_paths(text, src, tmp_path / "tuned")
+    assert out == (
+        'mission: m  # keep\nrobot: esther\nworld: "../missions/worlds/hall.yaml"\n'
+        'include: ["../missions/parts.yaml"]\ntree: x\n'
+    )  # a shipped name (esther) is no file next to the mission: left alone
+    assert rebase_paths(text, src, src) == text
+
+
+def test_cli_write_elsewhere_keeps_the_missions_files(tmp_path):
+    # --write to another folder: the world the mission names relative to itself is named
+    # relative to the new file, which validates and runs in the same world
+    src = tmp_path / "missions"
+    (src / "worlds").mkdir(parents=True)
+    (src / "worlds" / "hall.yaml").write_text(
+        "room: {width: 4, height: 3}\nrobot: {start: [1, 1]}\n"
+    )
+    mission = write(src, SHORT.replace("tree:", "world: worlds/hall.yaml\ntree:"))
+    out = tmp_path / "elsewhere" / "tuned.yaml"
+    out.parent.mkdir()
+    done = run_cli(str(mission), "--write", str(out))
+    assert done.returncode == 0, done.stderr
+    assert 'world: "../missions/worlds/hall.yaml"' in out.read_text()
+    assert load_mission(out).world_path.resolve() == (src / "worlds" / "hall.yaml").resolve()
 
 
 def test_cli_refuses_to_overwrite(tmp_path):

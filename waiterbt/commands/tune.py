@@ -75,7 +75,7 @@ def parse_glass(text: str) -> dict[str, float]:
 
 def run(args: argparse.Namespace) -> int:
     from waiterbt.mission import load_mission
-    from waiterbt.tools.tune import mission_glass, tune, write_limits
+    from waiterbt.tools.tune import mission_glass, rebase_paths, tune, write_limits
 
     if not 0 < args.margin <= 1:
         raise UsageError("--margin must be in (0, 1]: a fraction of the freeboard")
@@ -103,6 +103,9 @@ def run(args: argparse.Namespace) -> int:
         raise_em = best.accel > em.accel or best.jerk > em.jerk
         emergency = (max(em.accel, best.accel), max(em.jerk, best.jerk)) if raise_em else None
         text = write_limits(source.read_text(encoding="utf-8"), best.accel, best.jerk, emergency)
+        if target.parent.resolve() != source.parent.resolve():
+            # elsewhere: the robot, world, map and includes are named relative to the copy
+            text = rebase_paths(text, source.parent, target.parent)
         tmp = target.with_name(target.name + ".tmp")
         tmp.write_text(text, encoding="utf-8")
         try:

@@ -17,7 +17,10 @@ every other line and comment is kept.
 
 from __future__ import annotations
 
+import json
+import os
 from dataclasses import dataclass, replace
+from pathlib import Path
 
 import yaml
 
@@ -219,6 +222,39 @@ def write_limits(
     else:  # limits: with no mapping (null): write one in its place
         at, end = limits.start_mark.index, limits.end_mark.index
         edits.append((at, end, (" " if at == end else "") + f"{{{flat}}}"))
+    for start, end, replacement in sorted(edits, reverse=True):
+        text = text[:start] + replacement + text[end:]
+    return text
+
+
+#: the top-level mission keys that name a file, relative to the mission's own folder
+FILE_KEYS = ("robot", "world", "map", "include")
+
+
+def rebase_paths(text: str, source_dir: Path, target_dir: Path) -> str:
+    """The mission text with every relative file it names (``robot``, ``world``, ``map``,
+    each ``include``) rewritten relative to ``target_dir``, so that a copy written there
+    names the same files. A name that is no file next to the source (a shipped robot or
+    world, resolved by name) is left as it is; nothing else changes."""
+    root = yaml.compose(text, Loader=yaml.SafeLoader)
+    if not isinstance(root, yaml.MappingNode):
+        raise ValueError("a mission file is a mapping")
+    edits: list[tuple[int, int, str]] = []
+
+    def rebase(node: yaml.Node) -> None:
+        if not isinstance(node, yaml.ScalarNode) or node.tag != "tag:yaml.org,2002:str":
+            return
+        value = str(node.value)
+        if not value.strip() or Path(value).is_absolute() or not (source_dir / value).is_file():
+            return
+        new = os.path.relpath((source_dir / value).resolve(), target_dir.resolve())
+        if Path(new).as_posix() != Path(value).as_posix():
+            edits.append((node.start_mark.index, node.end_mark.index, json.dumps(new)))
+
+    for key, value in root.value:
+        if key.value in FILE_KEYS:
+            for node in value.value if isinstance(value, yaml.SequenceNode) else [value]:
+                rebase(node)
     for start, end, replacement in sorted(edits, reverse=True):
         text = text[:start] + replacement + text[end:]
     return text
