@@ -198,3 +198,23 @@ def test_slosh_in_truth_spill_event_and_odometry_slip():
     odo = driver.read().pose
     assert odo != (truth.x, truth.y)
     assert odo[0] == pytest.approx(truth.x, rel=0.2)
+
+
+def test_serving_figures_are_measured_only_when_read():
+    # the runner reads the truth every tick; the serving figures are put together only when
+    # the summary reads them (Measured), once
+    driver = SimDriver.open(DEFAULT, load_world(WORLDS / "ballroom.yaml"), 0)
+    calls = []
+    real = driver.serving.metrics
+    driver.serving.metrics = lambda t: calls.append(t) or real(t)  # type: ignore[method-assign]
+    for _ in range(100):
+        driver.read()
+        driver.command(0.1, 0.0)
+        driver.advance(0.05)
+        truth = driver.truth()
+        assert truth.collisions == 0
+    assert calls == []
+    figures = dict(truth.metrics)
+    assert figures["guests"] == len(driver.crowd.radius) and figures["offers"] == 0
+    assert truth.metrics["longest_wait_s"] == figures["longest_wait_s"]
+    assert calls == [pytest.approx(5.0)]

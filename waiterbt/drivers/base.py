@@ -14,7 +14,7 @@ from __future__ import annotations
 import importlib
 import logging
 from abc import ABC, abstractmethod
-from collections.abc import Sequence
+from collections.abc import Callable, Iterator, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import TYPE_CHECKING, Any, NoReturn
 
@@ -39,8 +39,41 @@ class Truth:
     collisions: int
     distance_m: float  # true path length so far
     events: list[str] = field(default_factory=list)  # events since the last advance()
-    #: extra summary fields the simulator measures (merged into the run's summary)
-    metrics: dict[str, Any] = field(default_factory=dict)
+    #: extra summary fields the simulator measures (merged into the run's summary); a
+    #: :class:`Measured` mapping puts them together only when they are read
+    metrics: Mapping[str, Any] = field(default_factory=dict)
+
+
+class Measured(Mapping[str, Any]):
+    """Figures measured when first read: ``measure()`` is called once, on first access.
+
+    A driver's ground truth is made every tick, and the runner reads its pose, slosh and
+    collisions every tick, but the summary's extra figures only once, at the end; a driver
+    whose figures cost something to put together passes ``Measured(function)`` as
+    :attr:`Truth.metrics` and pays for them only when they are read. They are the figures of
+    the moment they are first read: read them before the driver's next ``advance()`` for
+    those of the tick the truth belongs to (the runner's summary reads the last one)."""
+
+    def __init__(self, measure: Callable[[], dict[str, Any]]):
+        self._measure = measure
+        self._figures: dict[str, Any] | None = None
+
+    def _all(self) -> dict[str, Any]:
+        if self._figures is None:
+            self._figures = self._measure()
+        return self._figures
+
+    def __getitem__(self, key: str) -> Any:
+        return self._all()[key]
+
+    def __iter__(self) -> Iterator[str]:
+        return iter(self._all())
+
+    def __len__(self) -> int:
+        return len(self._all())
+
+    def __repr__(self) -> str:
+        return f"Measured({self._all()!r})"
 
 
 class Driver(ABC):

@@ -34,11 +34,12 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import partial
 
 import numpy as np
 
 from waiterbt.core.errors import Diagnostics, DriverError
-from waiterbt.drivers.base import Driver, Truth
+from waiterbt.drivers.base import Driver, Measured, Truth
 from waiterbt.motion.slosh import Glass
 from waiterbt.robot.perception import Observation
 from waiterbt.robot.profile import RobotProfile
@@ -326,7 +327,7 @@ class SimDriver(Driver):
             collisions=self.collisions,
             distance_m=self.distance_m,
             events=list(self._events),
-            metrics=self.serving.metrics(self.t),
+            metrics=Measured(partial(self.serving.metrics, self.t)),
         )
 
     def guests(self) -> np.ndarray:
