@@ -1,7 +1,7 @@
 import numpy as np
 import pytest
 
-from waiterbt.tools.stats import aggregate, bootstrap_ratio, wilson
+from waiterbt.tools.stats import aggregate, bootstrap_ratio, livelock, wilson
 
 
 @pytest.mark.parametrize(
@@ -74,3 +74,11 @@ def test_aggregate_of_no_runs_has_no_figures():
     assert a["collided_runs"]["rate"] is None
     assert a["distance_m"]["mean"] is None
     assert a["slosh_peak_ratio"]["max"] is None
+
+
+def test_a_run_held_at_the_hold_limit_counts_as_stuck():
+    # the runner ends a run held after exactly 60 s without progress: that run is stuck,
+    # one that stalled 59.9 s is not
+    runs = [{"longest_stall_s": 60.0, "estops_in_place": 3}, {"longest_stall_s": 59.9}]
+    out = livelock(runs)
+    assert out == {"estops_in_place_total": 3, "longest_stall_s": 60.0, "runs_stuck_over_60_s": 1}

@@ -145,10 +145,11 @@ def report(s: dict) -> str:
         outcomes = ", ".join(f"{k} {n}" for k, n in s["outcomes"].items())
         lines.append(f"  not a success          {outcomes}")
         ll = s["livelock"]
+        stuck = ll["runs_stuck_over_60_s"]
         lines.append(
             f"  livelock               {ll['estops_in_place_total']} e-stops in place,"
             f" longest stall {_num(ll['longest_stall_s'], 0)} s,"
-            f" {ll['runs_stuck_over_60_s']} runs stuck over 60 s"
+            f" {stuck} run{'' if stuck == 1 else 's'} stuck 60 s or more"
         )
     return "\n".join(lines)
 

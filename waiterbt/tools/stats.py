@@ -102,7 +102,8 @@ def aggregate(summaries: list[dict[str, Any]]) -> dict[str, Any]:
 
 #: the statuses that are not a success (docs/outcomes.md), in the order the report lists them
 NOT_SUCCESS = ("failure", "collided", "spilled", "held", "fault", "interrupted", "error")
-#: a run whose robot stalled longer than this (s, mission time) counts as stuck
+#: a run whose robot stalled this long or longer (s, mission time: the runner's hold limit,
+#: after which it ends the run ``held``) counts as stuck
 STUCK_S = 60.0
 
 
@@ -118,7 +119,7 @@ def livelock(summaries: list[dict[str, Any]]) -> dict[str, Any]:
     return {
         "estops_in_place_total": sum(int(s.get("estops_in_place") or 0) for s in summaries),
         "longest_stall_s": _r(max(stalls)) if stalls else None,
-        "runs_stuck_over_60_s": sum(x > STUCK_S for x in stalls),
+        "runs_stuck_over_60_s": sum(x >= STUCK_S - 1e-9 for x in stalls),
     }
 
 
