@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import json
+import signal
 from pathlib import Path
 
 import pytest
@@ -13,6 +14,12 @@ from waiterbt.runtime.trace import read_trace
 
 ROOT = Path(__file__).resolve().parent.parent
 MISSIONS = ROOT / "missions"
+
+# A suite started as a background job of a non-interactive shell (`.ci/run &`) inherits
+# SIGINT ignored, and so would every `waiterbt` the Ctrl-C tests start and interrupt: they
+# would run to the end. Catch it here, so that the children start with the default.
+if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
+    signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
 class Ran:
