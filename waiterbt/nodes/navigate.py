@@ -72,8 +72,10 @@ class Navigate(MotionLeaf):
     RUNNING while on the way (and while an ``estop_guard`` in resume mode holds the robot;
     when the hold is released the path is planned again from where the robot is), and while
     no free path starts clear -- people stand in the way: it waits at rest and plans again
-    every second, round the people it sees then. SUCCESS at rest on the goal. FAILURE when
-    it has been held, or found no free path, for ``blocked_timeout`` seconds.
+    every second, round the people it sees then; started over by an e-stop where it last
+    started, it waits at rest (1, 2, 4, 8 s) before it moves again. SUCCESS at rest on the
+    goal. FAILURE when it has been held, found no free path, or been e-stopped at every start
+    like that, for ``blocked_timeout`` seconds.
     """
 
     TYPE = "navigate"
