@@ -166,6 +166,10 @@ def test_a_sweep_whose_runs_are_held_is_no_success_and_names_them(tmp_path):
     ]
     replay = _cli("run", mission, "--seed", 1, "--quiet")
     assert replay.returncode == EXIT_CODES["held"] == 6, replay.stderr
+    # the progress line counts them as they finish, as the exit code does
+    shown = _cli("sweep", mission, "--seeds", "1", "--workers", "1")
+    assert shown.returncode == 1
+    assert shown.stderr.splitlines()[-1].startswith("sweep: 1/1 runs, 1 not a success,")
 
 
 def _result(*statuses: str, interrupted: bool = False) -> SweepResult:

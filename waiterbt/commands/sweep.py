@@ -167,14 +167,14 @@ class _Progress:
         self.last = time.monotonic()
         self.shown = False
 
-    def __call__(self, done: int, planned: int, incidents: int, elapsed_s: float) -> None:
+    def __call__(self, done: int, planned: int, failing: int, elapsed_s: float) -> None:
         now = time.monotonic()
         if done < planned and now - self.last < (0.5 if self.tty else 10.0):
             return
         self.last = now
         eta = elapsed_s / done * (planned - done)
         text = (
-            f"sweep: {done}/{planned} runs, {incidents} with incidents,"
+            f"sweep: {done}/{planned} runs, {failing} not a success,"
             f" {60 * done / max(elapsed_s, 1e-9):.1f} runs/min, ETA {_clock(eta)}"
         )
         if self.tty:

@@ -347,7 +347,8 @@ def run_sweep(
 ) -> SweepResult:
     """Run every job of ``plan``; each finished run is written to ``out`` (CSV) at once.
 
-    ``progress(done, planned, incidents, elapsed_s)`` is called after each run; ``stop``
+    ``progress(done, planned, failing, elapsed_s)`` is called after each run (``failing``: the
+    runs so far that are not a success, as :attr:`SweepResult.exit_code` counts them); ``stop``
     (for tests and embedding) ends the sweep early, as Ctrl-C does, when it returns True.
     Ctrl-C (KeyboardInterrupt) ends the sweep with ``interrupted`` set and what finished kept.
     """
@@ -364,6 +365,7 @@ def run_sweep(
                 raise UsageError("--workers must be at least 1")
             pool = _LocalPool(min(count, len(plan.jobs)))
         result.where = pool.where
+        failing = 0
         for job, outcome in pool.results(plan.jobs):
             if "error" in outcome:
                 raise UsageError(f"the run of seed {job.seed} failed: {outcome['error']}")
@@ -371,9 +373,10 @@ def run_sweep(
             result.records.append(record)
             if sink is not None:
                 _write_row(sink, record)
+            failing += not record.success
             if progress is not None:
                 elapsed = time.monotonic() - start
-                progress(len(result.records), len(plan.jobs), len(result.incidents), elapsed)
+                progress(len(result.records), len(plan.jobs), failing, elapsed)
             if stop is not None and stop(record):
                 result.interrupted = True
                 break
