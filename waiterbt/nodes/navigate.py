@@ -313,7 +313,8 @@ class Navigate(MotionLeaf):
             return self.settled()
         run = self.run
         now = run.clock.now()
-        if self.stuck_since is not None and now - self.stuck_since >= self.blocked_timeout_s:
+        stuck = self.stuck_since
+        if stuck is not None and now - stuck >= self.blocked_timeout_s - 1e-9:
             run.emit(f"navigate: stuck for {self.blocked_timeout_s:g} s")
             self.feedback_message = "stuck: e-stopped at every start"
             self.stuck, self.stuck_since = 0, None
