@@ -1,11 +1,13 @@
 """``waiterbt run ... --live [PORT]``: the run's topics served live to Foxglove or Lichtblick.
 
-A Foxglove WebSocket server (the ``foxglove-sdk`` package, subprotocol ``foxglove.sdk.v1``)
-on ``127.0.0.1``, serving the channels ``--record`` writes (:mod:`waiterbt.record.topics`),
-each with its ROS 2 type as a ``ros2msg`` schema and CDR messages -- so a viewer decodes
-them exactly as it decodes a rosbag2 file, and the layout ``docs/foxglove-layout.json``
-serves both. A simulated run goes as fast as the CPU allows unless ``--realtime`` or
-``--speed`` paces it; hardware always runs in real time.
+A Foxglove WebSocket server (the ``foxglove-sdk`` package) on ``127.0.0.1``, behind a relay
+that speaks both names of its protocol (``foxglove.sdk.v1`` for Foxglove's app,
+``foxglove.websocket.v1`` for the open-source ``@foxglove/ws-protocol`` client and
+Lichtblick: :mod:`waiterbt.record.ws_relay`), serving the channels ``--record`` writes
+(:mod:`waiterbt.record.topics`), each with its ROS 2 type as a ``ros2msg`` schema and CDR
+messages -- so a viewer decodes them exactly as it decodes a rosbag2 file, and the layout
+``docs/foxglove-layout.json`` serves both. A simulated run goes as fast as the CPU allows
+unless ``--realtime`` or ``--speed`` paces it; hardware always runs in real time.
 
 A WebSocket has no latched topics: the messages sent once (``/tf_static``, the tree on
 ``/behavior_tree``) are sent again every wall second, so a viewer that connects late still
@@ -92,6 +94,7 @@ class LiveRecorder:
         self.host = host
         self.announce = announce
         self.server: Any = None
+        self.relay: Any = None
         self.sink: LiveSink | None = None
         self.topics: RosTopics | None = None
         self._resent = 0.0
@@ -114,11 +117,15 @@ class LiveRecorder:
     def open(self, run: RunView) -> None:
         import foxglove
 
+        from waiterbt.record.ws_relay import Relay
+
         context = foxglove.Context()
+        # the SDK's own server on a free loopback port; viewers come through the relay
         self.server = foxglove.start_server(
-            name=f"waiterbt {run.mission.name}", host=self.host, port=self.port, context=context
+            name=f"waiterbt {run.mission.name}", host="127.0.0.1", port=0, context=context
         )
-        self.port = self.server.port
+        self.relay = Relay(self.host, self.port, f"ws://127.0.0.1:{self.server.port}").start()
+        self.port = self.relay.port
         self.sink = LiveSink(context)
         self.topics = RosTopics(self.sink, time.time_ns())
         self.topics.open(run)
@@ -141,6 +148,9 @@ class LiveRecorder:
             if self.sink is not None:
                 self.sink.close()
         finally:
+            if self.relay is not None:
+                self.relay.stop()
+                self.relay = None
             if self.server is not None:
                 self.server.stop()
                 self.server = None
