@@ -1,7 +1,7 @@
 """What the page draws once per run: the tree, the room, the robot and the glass, as JSON.
 
 :func:`scene` turns a run that is about to start into one JSON-ready mapping; the page lays
-the tree out and draws the room from it, and every later frame (:mod:`waiterbt.view.frames`)
+the tree out and draws the room from it, and every later frame (:mod:`waiterbt.view.recorder`)
 only moves things in it. Nodes are numbered as :func:`~waiterbt.runtime.transitions.tree_nodes`
 numbers them (depth-first pre-order from 1, the uids of ``--record`` and ``--btlog``), so a
 transition's uid names the node the page drew. Places are in the world file's frame (``map``);
@@ -11,10 +11,9 @@ the robot's odometry (the start frame) is moved there by the world's start.
 from __future__ import annotations
 
 import math
-from collections.abc import Iterable, Mapping
+from collections.abc import Iterable
 from typing import TYPE_CHECKING, Any
 
-from waiterbt.drivers.simulated import SimulatedDriver
 from waiterbt.mission.model import NodeSpec
 from waiterbt.nodes.estop_guard import EstopGuard
 from waiterbt.runtime.transitions import tree_nodes
@@ -30,23 +29,21 @@ if TYPE_CHECKING:
 SLOSH_MARGIN = 0.5
 
 
-def scene(run: Run, generation: int = 0) -> dict[str, Any]:
-    """The ``scene`` message of a run whose driver is open (``docs/view.md``).
+def scene(run: Run) -> dict[str, Any]:
+    """The ``scene`` message of a run whose driver is open (``docs/view.md``); the hub
+    numbers it (its ``generation``: the how-many-th run of this ``waiterbt view``).
 
     Args:
         run: the run, opened (its driver exists: the page needs to know if it simulates).
-        generation: the how-many-th run of this ``waiterbt view`` (a reload starts another).
 
     Returns:
         A JSON-ready mapping: ``mission``, ``tree``, ``world``, ``robot``, ``glass``.
     """
-    driver = run.driver
-    sim = isinstance(driver, SimulatedDriver)
+    sim = run.sim is not None
     world = run.world if sim else None
     mission = run.mission
     return {
         "type": "scene",
-        "generation": generation,
         "mission": {
             "name": mission.name,
             "source": mission.source,
@@ -103,15 +100,12 @@ def tree_json(root: py_trees.behaviour.Behaviour, spec: NodeSpec | None) -> list
 
 def params_json(spec: NodeSpec) -> list[list[Any]]:
     """``[name, value as text with its unit, written in the mission?]`` per parameter."""
-    units = {p.name: p.unit for p in spec.node_type.params}
     out = []
     for key, value in spec.params.items():
         given = spec.marks.given(key)
         if not given and value in (None, ()):
             continue
-        unit = units.get(key)
-        text = _text(value) + (f" {unit}" if unit and _numeric(value) else "")
-        out.append([key, text, given])
+        out.append([key, spec.param_text(key), given])
     return out
 
 
@@ -168,21 +162,3 @@ def _zones(root: py_trees.behaviour.Behaviour) -> list[tuple[float, ...]]:
 
 def _number(value: float | None) -> float | None:
     return None if value is None or not math.isfinite(value) else value
-
-
-def _numeric(value: Any) -> bool:
-    if isinstance(value, (list, tuple)):
-        return bool(value) and all(_numeric(v) for v in value)
-    return isinstance(value, (int, float)) and not isinstance(value, bool)
-
-
-def _text(value: Any) -> str:
-    if isinstance(value, bool):
-        return "true" if value else "false"
-    if isinstance(value, float):
-        return "inf" if math.isinf(value) else f"{value:g}"
-    if isinstance(value, (list, tuple)):
-        return "[" + ", ".join(_text(v) for v in value) + "]"
-    if isinstance(value, Mapping):
-        return "{" + ", ".join(f"{k}: {_text(v)}" for k, v in value.items()) + "}"
-    return str(value)
