@@ -120,3 +120,39 @@ def test_a_collision_in_a_simulated_driver_of_its_own_ends_the_run_collided(tmp_
 @pytest.mark.parametrize("member", ["truth", "guests", "guests_present", "notice", "simulated"])
 def test_the_driver_base_keeps_only_what_every_robot_has(member):
     assert not hasattr(Driver, member)
+
+
+class BumpOnStep(World1D):
+    """World1D whose robot, standing still, is bumped during step ``step`` (1 = the first
+    ``advance``): the truth of the next tick says so."""
+
+    def __init__(self, step: int):
+        super().__init__()
+        self.step, self.steps = step, 0
+
+    def advance(self, dt_s):
+        super().advance(dt_s)
+        self.steps += 1
+        if self.steps == self.step:
+            self.touched = True
+            self.events.append(Collision())
+
+
+def test_a_collision_told_on_the_tick_the_tree_ends_is_the_outcome_not_a_success():
+    wait = "mission: w\ntree: {wait: {seconds: 1}}\n"  # 21 ticks at 20 Hz: the last at 1 s
+    assert waiterbt.run_mission(wait, driver=World1D()).ticks == 21
+    # step 20 ends at 1 s: its collision is in the truth of the tick the wait succeeds on
+    s = waiterbt.run_mission(wait, driver=BumpOnStep(20))
+    assert (s.status, s.exit_code, s.collisions) == ("collided", 4, 1)
+    assert waiterbt.run_mission(wait, driver=BumpOnStep(19)).status == "collided"
+
+
+def test_the_runner_ticks_a_driver_of_something_real_on_the_wall_clock_as_fast_as_life():
+    # RunOptions as a script might write them: neither realtime nor life's speed
+    options = RunOptions(duration_s=0.2, speed=10.0)
+    run = Run(waiterbt.load_mission(FOR_EVER), options, testing.StillRobot())
+    result = run.execute()
+    assert run.realtime and run.wall_dt == run.dt  # paced, at one mission second a second
+    assert len(result.jitter_s) == result.summary["ticks"] == 4
+    fast = Run(waiterbt.load_mission(FOR_EVER), options, testing.FixedDriver())
+    assert not fast.realtime and fast.wall_dt == fast.dt / 10  # simulated time: as asked

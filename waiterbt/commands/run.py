@@ -18,26 +18,19 @@ import time
 from typing import Any
 
 from waiterbt.core.options import seconds, seed
-from waiterbt.plugins import driver_class, driver_names
+from waiterbt.plugins import driver_names
 from waiterbt.runtime.summary import slosh_share
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("mission", metavar="MISSION.yaml", help="the mission file")
-    parser.add_argument("--seed", type=seed, help="random seed (default: the mission's seed)")
-    parser.add_argument(
-        "--duration",
-        type=seconds,
-        metavar="TIME",
-        help="stop after this mission time: seconds, or a quantity such as '5 min'",
-    )
+    add_run_options(parser)
     parser.add_argument(
         "--hold-limit",
         type=seconds,
         metavar="TIME",
         help="end the run 'held' after this long without progress (default 60 s; 'inf': never)",
     )
-    add_setup_arguments(parser)
     parser.add_argument(
         "--realtime", action="store_true", help="tick on the wall clock (always with hardware)"
     )
@@ -53,11 +46,23 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--quiet", action="store_true", help="no progress, no summary text")
 
 
-def add_setup_arguments(parser: argparse.ArgumentParser) -> None:
-    """``--world``, ``--driver`` and ``--robot``: what a mission runs in and on (``waiterbt
-    run`` and ``waiterbt view``); :func:`setup_files` resolves the two files."""
+def add_run_options(parser: argparse.ArgumentParser) -> None:
+    """What a mission is run with, for ``waiterbt run`` and ``waiterbt view`` alike: ``--seed``,
+    ``--duration``, ``--world``, ``--robot``, ``--driver`` (then :func:`resolve_files`)."""
+    parser.add_argument("--seed", type=seed, help="random seed (default: the mission's seed)")
+    parser.add_argument(
+        "--duration",
+        type=seconds,
+        metavar="TIME",
+        help="stop after this mission time: seconds, or a quantity such as '5 min'",
+    )
     parser.add_argument(
         "--world", metavar="FILE", help="world: a shipped name or a file (default: the mission's)"
+    )
+    parser.add_argument(
+        "--robot",
+        metavar="FILE",
+        help="robot profile: a shipped name or a file (default: the mission's)",
     )
     parser.add_argument(
         "--driver",
@@ -65,25 +70,17 @@ def add_setup_arguments(parser: argparse.ArgumentParser) -> None:
         default="sim",
         help="sim (default), hardware, or an installed plug-in's driver",
     )
-    parser.add_argument(
-        "--robot",
-        metavar="FILE",
-        help="robot profile: a shipped name or a file (default: the mission's)",
-    )
 
 
-def setup_files(args: argparse.Namespace) -> tuple[str | None, str | None]:
-    """The ``--world`` and ``--robot`` files (None: the mission's). A name is a shipped file; a
-    path is relative to the working directory, and must be there.
-
-    Raises:
-        UsageError: a name or path that leads to no file.
-    """
+def resolve_files(args: argparse.Namespace) -> None:
+    """``args.world`` and ``args.robot`` become the files they name: a name is a shipped file,
+    a path is relative to the working directory and must be there (else a UsageError)."""
     from waiterbt.core.shipped import resolve_option
 
-    world = resolve_option("world", args.world, "--world") if args.world else None
-    robot = resolve_option("robot", args.robot, "--robot") if args.robot else None
-    return (None if world is None else str(world), None if robot is None else str(robot))
+    if args.world:
+        args.world = str(resolve_option("world", args.world, "--world"))
+    if args.robot:
+        args.robot = str(resolve_option("robot", args.robot, "--robot"))
 
 
 def _add_recorder_flags(parser: argparse.ArgumentParser) -> None:
@@ -115,7 +112,6 @@ def _add_recorder_flags(parser: argparse.ArgumentParser) -> None:
 
 def run(args: argparse.Namespace) -> int:
     from waiterbt.core.errors import UsageError
-    from waiterbt.drivers.simulated import time_is_simulated
     from waiterbt.mission import load_mission
     from waiterbt.mission.files import not_a_mission, peek_kind
     from waiterbt.runtime.runner import RunOptions, run_mission
@@ -124,18 +120,17 @@ def run(args: argparse.Namespace) -> int:
     if kind not in (None, "mission"):
         raise UsageError(not_a_mission(args.mission, kind))
     mission = load_mission(args.mission)
-    world, robot = setup_files(args)
+    resolve_files(args)
     recorders = _recorders(args)
-    simulated = time_is_simulated(driver_class(args.driver))
     options = RunOptions(
         seed=args.seed,
         duration_s=args.duration,
-        world=world,
+        world=args.world,
         driver=args.driver,
-        robot=robot,
-        # a driver of something real always ticks on the wall clock; --speed scales a simulation's
-        realtime=args.realtime or not simulated or args.speed is not None,
-        speed=1.0 if args.speed is None or not simulated else args.speed,
+        robot=args.robot,
+        # --speed paces a simulation (a driver of something real always goes as fast as life)
+        realtime=args.realtime or args.speed is not None,
+        speed=1.0 if args.speed is None else args.speed,
         trace=args.trace,
         summary=args.summary,
         progress=None if args.quiet else _Progress(),

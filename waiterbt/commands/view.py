@@ -19,9 +19,8 @@ import sys
 import threading
 from typing import Any
 
-from waiterbt.commands.run import add_setup_arguments, setup_files
+from waiterbt.commands.run import add_run_options, resolve_files
 from waiterbt.core.errors import InvalidFile, WaiterbtError
-from waiterbt.core.options import seconds, seed
 from waiterbt.drivers.simulated import SimulatedDriver
 from waiterbt.plugins import driver_class
 
@@ -37,7 +36,7 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         metavar="MISSION.yaml",
         help="the mission file, or a recording (RUN.mcap, from 'waiterbt run --record')",
     )
-    parser.add_argument("--seed", type=seed, help="random seed (default: the mission's seed)")
+    add_run_options(parser)
     parser.add_argument(
         "--speed",
         type=float,
@@ -57,13 +56,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         action="store_true",
         help="check the files again when saved; a valid change restarts the run (simulation)",
     )
-    parser.add_argument(
-        "--duration",
-        type=seconds,
-        metavar="TIME",
-        help="stop after this mission time: seconds, or a quantity such as '5 min'",
-    )
-    add_setup_arguments(parser)
     parser.add_argument(
         "--exit-when-done",
         action="store_true",
@@ -87,9 +79,7 @@ def run(args: argparse.Namespace) -> int:
     if kind not in (None, "mission"):
         raise UsageError(not_a_mission(args.mission, kind))
     mission = load_mission(args.mission)
-    # as 'waiterbt run' takes them; from here on they are paths (the watcher, the spare
-    # simulator and the runner read the same files)
-    args.world, args.robot = setup_files(args)
+    resolve_files(args)  # the watcher and the spare simulators read the files themselves
     hub = Hub()
     server = _serve(hub, args.port)
     viewer = _Viewer(args, hub, mission)

@@ -87,13 +87,15 @@ class RunOptions:
     world: str | World | None = None
     driver: str = "sim"
     robot: str | RobotProfile | None = None
+    #: tick on the wall clock (a driver of something real always does, whatever this says)
     realtime: bool = False
     trace: str | None = None
     summary: str | None = None
     progress: Callable[[dict[str, Any]], None] | None = None
     recorders: Sequence[Recorder] = ()
     keep_transitions: bool = False
-    #: with ``realtime``: mission seconds per wall second (2.0 runs twice as fast as life)
+    #: with ``realtime`` on simulated time: mission seconds per wall second (2.0 runs twice
+    #: as fast as life); a driver of something real goes as fast as life
     speed: float = 1.0
     hold_limit_s: float | None = None
 
@@ -146,14 +148,17 @@ class Run:
         self.driver_cls: type[Driver] = (
             type(driver) if driver is not None else driver_class(options.driver)
         )
+        simulated = time_is_simulated(self.driver_cls)
         #: a run on simulated time with no duration would run for ever: it gets the default cap
-        self.capped = self.duration_s is None and time_is_simulated(self.driver_cls)
+        self.capped = self.duration_s is None and simulated
         if self.capped:
             self.duration_s = DEFAULT_SIM_DURATION_S
         self.robot: RobotProfile = _robot_of(options.robot, mission)
         self.world: World | None = _world_of(options.world, mission, self.seed)
         self.dt = 1.0 / mission.tick_hz
-        self.wall_dt = self.dt / options.speed  # the realtime loop's period
+        #: the loop waits for wall-clock deadlines: when asked, and always on something real
+        self.realtime = options.realtime or not simulated
+        self.wall_dt = self.dt / options.speed if simulated else self.dt  # the realtime period
         self.engine = MotionEngine(
             mission.limits,
             mission.emergency,
@@ -202,10 +207,14 @@ class Run:
         self.wall_start = time.monotonic()
         self._last_report = self.wall_start
         self.truth: Truth | None = None
-        #: the driver as a simulated world (ground truth, guests, requests), else None
-        self.sim: SimulatedDriver | None = None
         self.final_summary: dict[str, Any] = {}
         self._opened: list[Recorder] = []
+
+    @property
+    def sim(self) -> SimulatedDriver | None:
+        """The driver as a simulated world (ground truth, guests, requests), else None."""
+        driver = self.driver
+        return driver if isinstance(driver, SimulatedDriver) else None
 
     @property
     def transitions(self) -> list[Transition]:
@@ -222,8 +231,6 @@ class Run:
                     robot=self.robot, world=self.world, seed=self.seed
                 )
                 # reported by the name it was chosen by (a plug-in's entry point name)
-            if isinstance(self.driver, SimulatedDriver):
-                self.sim = self.driver
             py_trees.trees.setup(self.tree, context=self.ctx)
             for recorder in self.recorders:
                 recorder.open(self)
@@ -268,16 +275,18 @@ class Run:
         )
         status = py_trees.common.Status.RUNNING
         while self.ticks < max_ticks:
-            if self.options.realtime:
+            if self.realtime:
                 deadline = self.wait(deadline)
             status = self.tick(tree=True)
-            if status != py_trees.common.Status.RUNNING:
-                break
-            incident = self._incident()
+            running = status == py_trees.common.Status.RUNNING
+            # a collision or a spill on the tick the tree ended is still the run's outcome
+            incident = self._incident(running)
             if incident is not None:
                 self._end(*incident)
                 bring_to_rest(self, emergency=True)
                 return EXIT_CODES[self.status]
+            if not running:
+                break
             self._progress()
         if status == py_trees.common.Status.FAILURE:
             self._end("failure", "the tree failed")
@@ -305,13 +314,16 @@ class Run:
         assert self.ending is not None
         self.ending = replace(self.ending, reason=f"{self.ending.reason} {then}")
 
-    def _incident(self) -> tuple[str, str] | None:
-        """A collision, a spill or a hold without progress that ends the run, or None."""
+    def _incident(self, running: bool) -> tuple[str, str] | None:
+        """A collision, a spill or (while the tree is ``running``) a hold without progress
+        that ends the run, or None."""
         ctx, truth = self.ctx, self.truth
         if truth is not None and truth.events:
             for kind, incident in INCIDENTS.items():
                 if any(isinstance(event, kind) for event in truth.events):
                     return incident
+        if not running:  # the tree ended this tick: it was not held
+            return None
         pose = ctx.pose()
         if "estop" in ctx.events:
             self.stall.estop(pose)
@@ -343,7 +355,7 @@ class Run:
 
     def tick(self, tree: bool) -> py_trees.common.Status:
         """One pass: read, tick the tree (unless stopping), step the engine, command, record."""
-        driver, ctx = self.driver, self.ctx
+        driver, ctx, sim = self.driver, self.ctx, self.sim
         assert driver is not None
         obs = driver.read()
         ctx.obs = obs
@@ -355,8 +367,8 @@ class Run:
             self.tree.tick_once()
             status = self.tree.status
             if ctx.requests:
-                if self.sim is not None:
-                    self.sim.notice(ctx.requests)
+                if sim is not None:
+                    sim.notice(ctx.requests)
                 ctx.requests.clear()
         step = self.engine.step(ctx.motion, self.dt)
         ctx.motion = step.state
@@ -367,7 +379,6 @@ class Run:
         self.vx.append(vx)
         self.vy.append(vy)
         truth = None
-        sim = self.sim
         if sim is not None:
             truth = self.truth = sim.truth()
             if truth.events:
