@@ -22,7 +22,6 @@ import json
 import math
 import re
 import resource
-import shutil
 import signal
 from collections.abc import Callable, Iterator
 from pathlib import Path
@@ -34,7 +33,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from tests.conftest import MISSIONS, ROOT
-from tests.test_fuzz_files import cli_main  # noqa: F401 - the fixture, shared
+from tests.test_fuzz_files import ROAM, cli_main, sandbox  # noqa: F401 - the fixtures, shared
 from waiterbt.core.params import Param
 from waiterbt.mission import loader
 from waiterbt.plugins import default_registry
@@ -51,17 +50,6 @@ EXTREMES = [1e300, -1e300, 5e7, 3e6, 1e-300, -1.0, 0, math.nan, math.inf, -math.
             "5.0e7"]  # fmt: skip
 NUMERIC = ("float", "int", "count", "vec2", "place")
 LOCATED = re.compile(r"^\S.*:\d+:\d+: (error|warning): \S")
-ROAM = """\
-mission: extremes roam
-world: {world}
-robot: {robot}
-tree:
-  repeat:
-    child:
-      selector:
-        - estop_guard: {{range: 0.3}}
-        - sequence: [random_direction: {{warmup: 0, samples: 1}}, accelerate, cruise, dock]
-"""
 #: every node type is tried as the whole tree of this mission (a small room, a tray, the
 #: world as the map, so every leaf has what it needs)
 HOME = {"mission": "extremes", "robot": "../robots/esther_tray.yaml", "world": "worlds/open.yaml"}
@@ -223,14 +211,6 @@ CASES = _cases()
 
 
 @pytest.fixture(scope="module")
-def sandbox(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    root = tmp_path_factory.mktemp("extremes")
-    shutil.copytree(MISSIONS, root / "missions")
-    shutil.copytree(ROOT / "robots", root / "robots")
-    return root
-
-
-@pytest.fixture(scope="module")
 def memory_limit() -> Iterator[None]:
     """The address space capped at what the process has now plus :data:`BUDGET`."""
     pages = int(Path("/proc/self/statm").read_text().split()[0])
@@ -260,6 +240,16 @@ def test_every_numeric_declaration_is_a_case():
 
 
 @pytest.mark.usefixtures("memory_limit")
+def test_the_memory_limit_refuses_an_allocation_beyond_the_budget():
+    # what the cases rely on: an allocation that grows with a number fails here, in this
+    # process, instead of swapping the machine (and a MemoryError is no pass: it propagates
+    # out of the CLI's main as any exception does). Twice the budget: what the process has
+    # freed since the limit was set may be allocated again on top of the budget.
+    with pytest.raises(MemoryError):
+        bytearray(2 * BUDGET)
+
+
+@pytest.mark.usefixtures("memory_limit")
 @pytest.mark.parametrize("case", sorted(CASES))
 @settings(
     max_examples=2 * len(EXTREMES),
@@ -283,7 +273,7 @@ def test_numeric_extremes(cli_main, capsys, sandbox, case, value):  # noqa: F811
         signal.signal(signal.SIGALRM, previous)
 
 
-def _check(main, capsys, sandbox: Path, where: str, path: Path) -> None:
+def _check(main, capsys, root: Path, where: str, path: Path) -> None:
     code = main(["validate", str(path)])
     out, err = capsys.readouterr()
     if code != 0:
@@ -296,11 +286,9 @@ def _check(main, capsys, sandbox: Path, where: str, path: Path) -> None:
     if where == "missions":
         mission = path
     else:
-        mission = sandbox / "missions" / f"roam_{path.name}"
-        world_file = (
-            path if where == "missions/worlds" else sandbox / "missions/worlds/hallway.yaml"
-        )
-        robot = path if where == "robots" else sandbox / "robots/esther.yaml"
+        mission = root / "missions" / f"roam_{path.name}"
+        world_file = path if where == "missions/worlds" else root / "missions/worlds/hallway.yaml"
+        robot = path if where == "robots" else root / "robots/esther.yaml"
         mission.write_text(ROAM.format(world=world_file, robot=robot))
     summary = path.with_suffix(".json")
     argv = ["run", str(mission), "--duration", "1", "--quiet", "--summary", str(summary)]
