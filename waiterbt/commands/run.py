@@ -87,7 +87,7 @@ def _add_recorder_flags(parser: argparse.ArgumentParser) -> None:
     """A flag per recorder of the registry (``waiterbt/record/registry.py``): the built-ins'
     and every installed plug-in's. A broken plug-in is told when the run starts."""
     from waiterbt.plugins import PluginError
-    from waiterbt.record.registry import BUILTIN, plugin_recorders
+    from waiterbt.record.registry import BUILTIN, OPTIONS, plugin_recorders
 
     kinds = list(BUILTIN)
     try:
@@ -107,6 +107,15 @@ def _add_recorder_flags(parser: argparse.ArgumentParser) -> None:
         except argparse.ArgumentError:
             error = PluginError(f"recorder plug-in {kind.origin}: {kind.flag} is taken")
             parser.set_defaults(_recorder_error=error)
+    for option in OPTIONS:  # what the built-ins read (--ros-distro)
+        parser.add_argument(
+            option.flag,
+            dest=option.dest,
+            choices=option.choices,
+            default=option.default,
+            metavar=option.metavar,
+            help=option.help,
+        )
     parser.set_defaults(_recorder_kinds=kinds)
 
 

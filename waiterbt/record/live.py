@@ -22,7 +22,7 @@ from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 from waiterbt.core.errors import UsageError
-from waiterbt.record.ros2msg import Layout, schema_text
+from waiterbt.record.ros2msg import DEFAULT_DISTRO, Layout, definitions, schema_text
 from waiterbt.record.topics import RosTopics, split_group
 from waiterbt.runtime.records import TickRecord
 
@@ -35,10 +35,12 @@ RESEND_S = 1.0
 
 
 class LiveSink:
-    """A :class:`~waiterbt.record.topics.Sink` logging to foxglove-sdk channels."""
+    """A :class:`~waiterbt.record.topics.Sink` logging to foxglove-sdk channels, each schema
+    that of ROS 2 ``distro``."""
 
-    def __init__(self, context: Any):
+    def __init__(self, context: Any, distro: str = DEFAULT_DISTRO):
         self.context = context
+        self.distro = distro
         self.channels: list[Any] = []
         self.latched: dict[int, tuple[int, bytes]] = {}
         self._latched_ids: set[int] = set()
@@ -47,7 +49,7 @@ class LiveSink:
         import foxglove
 
         schema = foxglove.Schema(
-            name=type_name, encoding="ros2msg", data=schema_text(type_name).encode()
+            name=type_name, encoding="ros2msg", data=schema_text(type_name, self.distro).encode()
         )
         channel = foxglove.Channel(
             topic, schema=schema, message_encoding="cdr", context=self.context
@@ -79,7 +81,8 @@ class LiveRecorder:
     """The ``--live`` recorder (:class:`~waiterbt.runtime.records.Recorder`).
 
     ``announce`` is called with the server's ``ws://`` address once it listens (the port
-    actually bound: 0 asks for a free one).
+    actually bound: 0 asks for a free one). ``distro``: the ROS 2 distribution whose message
+    definitions the channels have (``--ros-distro``; the same as ``--record``'s).
     """
 
     wants_transitions = True
@@ -89,7 +92,10 @@ class LiveRecorder:
         port: int = DEFAULT_PORT,
         host: str = "127.0.0.1",
         announce: Callable[[str], None] | None = None,
+        distro: str = DEFAULT_DISTRO,
     ):
+        definitions(distro)  # (a ValueError now for a distribution we have no definitions of)
+        self.distro = distro
         self.port = port
         self.host = host
         self.announce = announce
@@ -112,7 +118,7 @@ class LiveRecorder:
             import foxglove  # noqa: F401 - the live extra
         except ImportError:
             raise UsageError("--live needs foxglove-sdk: pip install 'waiterbt[live]'") from None
-        return cls(port, announce=_announce)
+        return cls(port, announce=_announce, distro=given.get("ros_distro") or DEFAULT_DISTRO)
 
     def open(self, run: RunView) -> None:
         import foxglove
@@ -126,8 +132,8 @@ class LiveRecorder:
         )
         self.relay = Relay(self.host, self.port, f"ws://127.0.0.1:{self.server.port}").start()
         self.port = self.relay.port
-        self.sink = LiveSink(context)
-        self.topics = RosTopics(self.sink, time.time_ns())
+        self.sink = LiveSink(context, self.distro)
+        self.topics = RosTopics(self.sink, time.time_ns(), self.distro)
         self.topics.open(run)
         self._resent = time.monotonic()
         if self.announce is not None:

@@ -12,13 +12,19 @@ however it ends.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from waiterbt.core.version import __version__
 from waiterbt.record.mcap_file import McapStream
-from waiterbt.record.ros2msg import Layout, record_template, schema_text
+from waiterbt.record.ros2msg import (
+    DEFAULT_DISTRO,
+    Layout,
+    definitions,
+    record_template,
+    schema_text,
+)
 from waiterbt.record.topics import RosTopics
 from waiterbt.runtime.records import TickRecord
 
@@ -27,10 +33,12 @@ if TYPE_CHECKING:
 
 
 class McapSink:
-    """A :class:`~waiterbt.record.topics.Sink` writing to an MCAP file."""
+    """A :class:`~waiterbt.record.topics.Sink` writing to an MCAP file, each schema that of
+    ROS 2 ``distro``."""
 
-    def __init__(self, stream: McapStream):
+    def __init__(self, stream: McapStream, distro: str = DEFAULT_DISTRO):
         self.stream = stream
+        self.distro = distro
         self._schemas: dict[str, int] = {}
 
     def message(self, channel: int, log_time_ns: int, data: bytes) -> None:
@@ -42,7 +50,8 @@ class McapSink:
     def channel(self, topic: str, type_name: str) -> int:
         schema = self._schemas.get(type_name)
         if schema is None:
-            schema = self.stream.schema(type_name, "ros2msg", schema_text(type_name).encode())
+            text = schema_text(type_name, self.distro)
+            schema = self.stream.schema(type_name, "ros2msg", text.encode())
             self._schemas[type_name] = schema
         return self.stream.channel(topic, schema)
 
@@ -52,17 +61,32 @@ class McapRecorder:
 
     ``epoch_ns`` is the time of the run's first tick in the file (default: the wall clock
     when the run starts); every stamp is that plus the mission time. ``crc``: give each
-    chunk its CRC-32 (off by default: see :mod:`waiterbt.record.mcap_file`).
+    chunk its CRC-32 (off by default: see :mod:`waiterbt.record.mcap_file`). ``distro``:
+    the ROS 2 distribution whose message definitions the file holds and whose encodings its
+    messages have (``humble`` or ``jazzy``, the default; ``--ros-distro``).
     """
 
     wants_transitions = True
 
-    def __init__(self, path: str | Path, epoch_ns: int | None = None, crc: bool = False):
+    def __init__(
+        self,
+        path: str | Path,
+        epoch_ns: int | None = None,
+        crc: bool = False,
+        distro: str = DEFAULT_DISTRO,
+    ):
         self.path = Path(path)
         self.epoch_ns = epoch_ns
         self.crc = crc
+        definitions(distro)  # (a ValueError now for a distribution we have no definitions of)
+        self.distro = distro
         self.stream: McapStream | None = None
         self.topics: RosTopics | None = None
+
+    @classmethod
+    def from_flag(cls, path: str, given: Mapping[str, Any]) -> McapRecorder:
+        """The ``--record FILE.mcap`` recorder, with the definitions of ``--ros-distro``."""
+        return cls(path, distro=given.get("ros_distro") or DEFAULT_DISTRO)
 
     def open(self, run: RunView) -> None:
         self.path.parent.mkdir(parents=True, exist_ok=True)
@@ -78,9 +102,10 @@ class McapRecorder:
                 "tick_hz": repr(run.mission.tick_hz),
                 "epoch_ns": str(epoch),
                 "origin": repr(tuple(run.world.start) if run.world else (0.0, 0.0)),
+                "ros_distro": self.distro,
             },
         )
-        self.topics = RosTopics(McapSink(self.stream), epoch)
+        self.topics = RosTopics(McapSink(self.stream, self.distro), epoch, self.distro)
         self.topics.open(run)
 
     def tick(self, run: RunView, record: TickRecord) -> None:

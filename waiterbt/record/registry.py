@@ -20,6 +20,11 @@ whose class attributes ``HELP`` (one line, required) and ``ARGUMENT`` (the metav
 ``"FILE"``; ``None``: a switch) declare its flag; ``waiterbt run --beeps X`` then builds
 ``BeepLog("X")`` (a switch: ``BeepLog()``). In code, pass recorder objects to
 ``waiterbt.run_mission(..., recorders=[...])``.
+
+A :class:`RecorderOption` is a ``waiterbt run`` option that is not a recorder but tells
+some how to record (``--ros-distro``: the ROS 2 message definitions of ``--record`` and
+``--live``): :data:`OPTIONS` lists them; a recorder reads one in its
+``from_flag(value, given)`` as ``given[option.dest]``.
 """
 
 from __future__ import annotations
@@ -32,6 +37,7 @@ from typing import Any
 
 from waiterbt.core.errors import UsageError
 from waiterbt.plugins import PluginError, plugin_entry_points, plugin_load, plugin_where
+from waiterbt.record.ros2msg import DEFAULT_DISTRO, DISTROS
 from waiterbt.runtime.records import Recorder
 
 RECORDER_GROUP = "waiterbt.recorders"
@@ -139,6 +145,37 @@ BUILTIN: tuple[RecorderKind, ...] = (
 )
 
 
+@dataclass(frozen=True)
+class RecorderOption:
+    """A ``waiterbt run --NAME VALUE`` option the recorders read (not a recorder itself)."""
+
+    name: str
+    help: str
+    choices: tuple[str, ...]
+    default: str
+    metavar: str | None = None
+
+    @property
+    def flag(self) -> str:
+        return "--" + self.name.replace("_", "-")
+
+    @property
+    def dest(self) -> str:
+        return self.name.replace("-", "_")
+
+
+#: the options of the built-in recorders (``waiterbt run`` adds each after the recorders)
+OPTIONS: tuple[RecorderOption, ...] = (
+    RecorderOption(
+        "ros-distro",
+        "the ROS 2 distribution whose message definitions --record and --live write"
+        " (default jazzy; a Humble reader needs humble)",
+        DISTROS,
+        DEFAULT_DISTRO,
+    ),
+)
+
+
 def plugin_recorders(scanned: Any = None) -> list[RecorderKind]:
     """Every installed ``waiterbt.recorders`` entry point, imported and checked.
 
@@ -146,7 +183,7 @@ def plugin_recorders(scanned: Any = None) -> list[RecorderKind]:
         PluginError: one cannot be imported, is not a class with ``open``, ``tick`` and
             ``close``, has no ``HELP``, or takes a built-in recorder's name.
     """
-    builtin = {k.name for k in BUILTIN} | {"trace", "summary"}
+    builtin = {k.name for k in BUILTIN} | {o.name for o in OPTIONS} | {"trace", "summary"}
     out: list[RecorderKind] = []
     for ep in plugin_entry_points(RECORDER_GROUP, scanned):
         if ep.name in builtin:

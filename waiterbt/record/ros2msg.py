@@ -5,7 +5,12 @@ full definition as the schema, in the ``ros2msg`` format: the type's own ``.msg`
 every type it uses, each after a line of 80 ``=`` and a ``MSG: pkg/Type`` line. The field
 lists below are those of the ROS 2 interface packages (``common_interfaces``,
 ``geometry2``'s ``tf2_msgs``, ``rcl_interfaces``' ``builtin_interfaces`` and Nav2's
-``nav2_msgs``, as of ROS 2 Jazzy/Rolling), without their comments.
+``nav2_msgs``), without their comments, for each ROS 2 distribution :data:`DISTROS` names:
+:data:`DEFINITIONS` are Jazzy's, :data:`HUMBLE` what Humble has instead (its
+``sensor_msgs/Range`` has no ``variance``, its ``visualization_msgs/Marker`` no
+``ARROW_STRIP``, its ``nav2_msgs/BehaviorTreeStatusChange`` no ``uid``; every other type
+written here is the same in both, checked against the humble and jazzy branches of
+``common_interfaces`` and ``navigation2``). The encoding (CDR, below) is the same in both.
 
 Messages are encoded as plain little-endian CDR (XCDR1, what ROS 2's default middleware
 writes): a 4-byte encapsulation header, then each field aligned to its own size (counted
@@ -29,6 +34,10 @@ from typing import Any
 ENCAPSULATION = b"\x00\x01\x00\x00"
 
 SEPARATOR = "=" * 80
+
+#: the ROS 2 distributions whose definitions a recording can be written with (the default last)
+DISTROS = ("humble", "jazzy")
+DEFAULT_DISTRO = "jazzy"
 
 #: type -> its fields and constants (the .msg text without comments)
 DEFINITIONS: dict[str, str] = {
@@ -66,7 +75,7 @@ DEFINITIONS: dict[str, str] = {
         "int32 ARROW=0\nint32 CUBE=1\nint32 SPHERE=2\nint32 CYLINDER=3\nint32 LINE_STRIP=4\n"
         "int32 LINE_LIST=5\nint32 CUBE_LIST=6\nint32 SPHERE_LIST=7\nint32 POINTS=8\n"
         "int32 TEXT_VIEW_FACING=9\nint32 MESH_RESOURCE=10\nint32 TRIANGLE_LIST=11\n"
-        "int32 ADD=0\nint32 MODIFY=0\nint32 DELETE=2\nint32 DELETEALL=3\n"
+        "int32 ARROW_STRIP=12\nint32 ADD=0\nint32 MODIFY=0\nint32 DELETE=2\nint32 DELETEALL=3\n"
         "std_msgs/Header header\nstring ns\nint32 id\nint32 type\nint32 action\n"
         "geometry_msgs/Pose pose\ngeometry_msgs/Vector3 scale\nstd_msgs/ColorRGBA color\n"
         "builtin_interfaces/Duration lifetime\nbool frame_locked\n"
@@ -84,6 +93,25 @@ DEFINITIONS: dict[str, str] = {
         "builtin_interfaces/Time timestamp\nBehaviorTreeStatusChange[] event_log\n"
     ),
 }
+
+#: what ROS 2 Humble defines otherwise than :data:`DEFINITIONS` (Jazzy)
+HUMBLE: dict[str, str] = {
+    "sensor_msgs/msg/Range": DEFINITIONS["sensor_msgs/msg/Range"].replace("float32 variance\n", ""),
+    "visualization_msgs/msg/Marker": DEFINITIONS["visualization_msgs/msg/Marker"].replace(
+        "int32 ARROW_STRIP=12\n", ""
+    ),
+    "nav2_msgs/msg/BehaviorTreeStatusChange": DEFINITIONS[
+        "nav2_msgs/msg/BehaviorTreeStatusChange"
+    ].replace("uint16 uid\n", ""),
+}
+
+
+def definitions(distro: str = DEFAULT_DISTRO) -> dict[str, str]:
+    """Every type's definition in ``distro`` (one of :data:`DISTROS`)."""
+    if distro not in DISTROS:
+        raise ValueError(f"no ROS 2 distribution '{distro}' (one of {', '.join(DISTROS)})")
+    return DEFINITIONS if distro == "jazzy" else {**DEFINITIONS, **HUMBLE}
+
 
 _PRIMITIVES = {
     "bool",
@@ -134,12 +162,14 @@ def dependencies(type_name: str) -> list[str]:
     return seen
 
 
-def schema_text(type_name: str) -> str:
-    """The ``ros2msg`` schema of ``type_name``: its definition, then each dependency's."""
-    parts = [DEFINITIONS[type_name]]
+def schema_text(type_name: str, distro: str = DEFAULT_DISTRO) -> str:
+    """The ``ros2msg`` schema of ``type_name`` in ``distro``: its definition, then each
+    dependency's."""
+    defs = definitions(distro)
+    parts = [defs[type_name]]
     for dep in dependencies(type_name):
         pkg, _, name = dep.split("/")
-        parts.append(f"{SEPARATOR}\nMSG: {pkg}/{name}\n{DEFINITIONS[dep]}")
+        parts.append(f"{SEPARATOR}\nMSG: {pkg}/{name}\n{defs[dep]}")
     return "".join(parts)
 
 

@@ -25,6 +25,10 @@ robot starts at its origin), ``base_link`` the robot (it never turns: the base i
 omnidirectional and holds its heading), ``ir_<i>`` sensor ``i`` on the rim at its bearing,
 its x axis along the beam. Ranges follow REP 117: ``-inf`` too close to measure, ``+inf``
 nothing within range, NaN no reading. Times are ``epoch_ns`` plus the mission time.
+
+``distro`` (``humble`` or ``jazzy``, :data:`~waiterbt.record.ros2msg.DISTROS`) picks the
+definitions the messages are encoded by: Humble's ``Range`` has no ``variance`` and its
+``BehaviorTreeStatusChange`` no ``uid`` (:mod:`waiterbt.record.ros2msg`).
 """
 
 from __future__ import annotations
@@ -36,10 +40,10 @@ from typing import TYPE_CHECKING, Any, Protocol
 import numpy as np
 
 from waiterbt.drivers.simulated import Guests
-from waiterbt.record.ros2msg import CdrWriter, Layout
+from waiterbt.record.ros2msg import DEFAULT_DISTRO, CdrWriter, Layout, definitions
 from waiterbt.record.tree_xml import tree_xml
 from waiterbt.runtime.records import TickRecord
-from waiterbt.runtime.transitions import tree_nodes
+from waiterbt.runtime.transitions import Transition, tree_nodes
 
 if TYPE_CHECKING:
     from waiterbt.runtime.view import RunView
@@ -194,12 +198,42 @@ def _guest_layout(groups: Sequence[tuple[float, int]], origin: tuple[float, floa
     return layout
 
 
-class RosTopics:
-    """Writes a run to a :class:`Sink` as the topics of the module docstring."""
+def behavior_tree_log(
+    t_ns: int,
+    transitions: Sequence[Transition],
+    names: dict[int, str],
+    distro: str = DEFAULT_DISTRO,
+) -> bytes:
+    """One ``nav2_msgs/msg/BehaviorTreeLog`` (CDR), stamped ``t_ns``: each transition's node
+    name (``names[uid]``), uid (Jazzy; Humble's message has none), previous and current
+    status, as Nav2's ``bt_navigator`` publishes them."""
+    with_uid = "uint16 uid" in definitions(distro)["nav2_msgs/msg/BehaviorTreeStatusChange"]
+    changes = status_changes(transitions, names)
+    w = CdrWriter().time(t_ns).u32(len(changes))
+    for name, uid, previous, current in changes:
+        w.time(t_ns).string(name)
+        if with_uid:
+            w.u16(uid)
+        w.string(previous).string(current)
+    return w.bytes()
 
-    def __init__(self, sink: Sink, epoch_ns: int = 0):
+
+def status_changes(
+    transitions: Sequence[Transition], names: dict[int, str]
+) -> list[tuple[str, int, str, str]]:
+    """A ``BehaviorTreeLog``'s ``event_log``: (node name, uid, previous, current status)."""
+    return [(names[tr.uid], tr.uid, tr.previous, tr.status) for tr in transitions]
+
+
+class RosTopics:
+    """Writes a run to a :class:`Sink` as the topics of the module docstring, with the
+    message definitions of ROS 2 ``distro``."""
+
+    def __init__(self, sink: Sink, epoch_ns: int = 0, distro: str = DEFAULT_DISTRO):
         self.sink = sink
         self.epoch_ns = epoch_ns
+        self.distro = distro
+        self.range_variance = "variance" in definitions(distro)["sensor_msgs/msg/Range"]
         self.sim = False
         self._last_ranges: object = None
         self._last_truth: tuple[float, float] | None = None
@@ -248,19 +282,16 @@ class RosTopics:
         variance = ir.noise_sigma_m**2
         fov = math.radians(ir.fov_deg)
         # each new IR frame: write_ranges(t, sec, nsec, range_0, ..., range_7)
-        self.write_ranges = self.sink.group(
-            [
-                (
-                    channel,
-                    Layout()
-                    .header(f"ir_{i}")
-                    .const("Bfff", 1, fov, ir.min_range_m, ir.max_range_m)
-                    .var("f")
-                    .const("f", variance),
-                )
-                for i, channel in enumerate(self.c_ranges)
-            ]
-        )
+        ranges = []
+        for i, channel in enumerate(self.c_ranges):
+            layout = (
+                Layout().header(f"ir_{i}").const("Bfff", 1, fov, ir.min_range_m, ir.max_range_m)
+            )
+            layout.var("f")
+            if self.range_variance:  # (Jazzy's; Humble's Range has no variance)
+                layout.const("f", variance)
+            ranges.append((channel, layout))
+        self.write_ranges = self.sink.group(ranges)
         nodes = tree_nodes(run.tree)
         self.names = {n.uid: n.name for n in nodes}
         self.serve_uids = {n.uid for n in nodes if getattr(n.behaviour, "TYPE", "") == "serve"}
@@ -381,11 +412,8 @@ class RosTopics:
         return w.bytes()
 
     def _log(self, t_ns: int, record: TickRecord) -> None:
-        w = CdrWriter().time(t_ns).u32(len(record.transitions))
-        for tr in record.transitions:
-            w.time(t_ns).string(self.names[tr.uid]).u16(tr.uid)
-            w.string(tr.previous).string(tr.status)
-        self.sink.message(self.c_log, t_ns, w.bytes())
+        data = behavior_tree_log(t_ns, record.transitions, self.names, self.distro)
+        self.sink.message(self.c_log, t_ns, data)
         # the serve node emits "serve" itself when it starts (a tick event, recorded with the
         # others); its end is read from the tree
         for tr in record.transitions:
