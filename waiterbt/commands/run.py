@@ -171,7 +171,13 @@ def _recorders(args: argparse.Namespace) -> list[Any]:
     error = getattr(args, "_recorder_error", None)
     if error is not None:
         raise error
-    return chosen(getattr(args, "_recorder_kinds", ()), vars(args))
+    recorders = chosen(getattr(args, "_recorder_kinds", ()), vars(args))
+    from waiterbt.plugins import driver_class
+    from waiterbt.record.graph_tree import GraphTreeLog, publishes_tree_log
+
+    if publishes_tree_log(driver_class(args.driver)):  # (--driver ros2: the tree on its graph)
+        recorders.append(GraphTreeLog())
+    return recorders
 
 
 def _interrupt(signum: int, frame: Any) -> None:

@@ -20,6 +20,14 @@ package registry (``pip install 'waiterbt[ros2]'``) on a laptop.
   subscriber on the command topic, a reading older than ``max_age``, a ``/clock`` standing
   still with ``use_sim_time``.
 
+The tree on the graph: the running tree's node transitions are published live
+(:meth:`Ros2Driver.publish_tree_log`, fed by ``waiterbt/record/graph_tree.py``, which builds
+the messages with the recorder's own code) as Nav2's ``nav2_msgs/msg/BehaviorTreeLog`` on
+``/behavior_tree_log`` when that message's Python package is installed (a robot with Nav2), else
+-- the Jazzy wheels have no ``nav2_msgs`` -- as the same fields in JSON in a
+``std_msgs/msg/String`` on ``/waiterbt/behavior_tree_log``; reliable and transient local, so a
+subscriber that joins late still gets the last :data:`TREE_LOG_DEPTH`.
+
 Callbacks run on the caller's thread: :meth:`Ros2Driver.read` first takes every message
 that has arrived (``spin_once`` until none is left) and :meth:`Ros2Driver.advance` spins
 until the simulated clock has moved on, so no lock is needed and a lock-step simulation sees
@@ -65,6 +73,11 @@ if TYPE_CHECKING:
 CONFIRM_TIMEOUT_S = 1.0
 #: messages of one topic one read() takes at most (the QoS keeps 5)
 MAX_DRAIN = 50
+#: the tree's transitions: Nav2's topic and type, or (no nav2_msgs package) their JSON
+TREE_LOG = ("/behavior_tree_log", "nav2_msgs/msg/BehaviorTreeLog")
+TREE_LOG_JSON = ("/waiterbt/behavior_tree_log", "std_msgs/msg/String")
+#: how many tree-log messages a late subscriber gets (transient local)
+TREE_LOG_DEPTH = 100
 
 
 class Ros2Driver(RosReadings):
@@ -83,6 +96,11 @@ class Ros2Driver(RosReadings):
         self._matched = False  # a subscriber of the command was matched at open
         self._cmd_class: Any = None
         self._twist_class: Any = None
+        self._tree_log: Any = None
+        #: (topic, type) the tree's transitions are published as (TREE_LOG or TREE_LOG_JSON)
+        self.tree_log_topic: tuple[str, str] = TREE_LOG_JSON
+        #: whose nav2_msgs those are: Humble's BehaviorTreeStatusChange has no uid
+        self.tree_log_distro = "jazzy"
 
     # --- opening -----------------------------------------------------------------------------
     @classmethod
@@ -108,6 +126,7 @@ class Ros2Driver(RosReadings):
         self._cmd_class = message_class(cfg.cmd_type)
         self._twist_class = message_class("geometry_msgs/msg/Twist")
         self._cmd = node.create_publisher(self._cmd_class, cfg.cmd_topic, command_qos())
+        self._open_tree_log()
         qos = sensor_qos(cfg)
         handlers: dict[str, Callable[[Any], None]] = {
             CLOCK_TOPIC: self._on_clock,
@@ -128,6 +147,41 @@ class Ros2Driver(RosReadings):
         self._t0 = time.monotonic()
         if cfg.use_sim_time:
             self._sim_start = self._next_tick = self._sim_now
+
+    def _open_tree_log(self) -> None:
+        """The tree log's publisher, made at open so discovery finds it while we wait for the
+        robot's topics (the first transitions come with the first tick)."""
+        from rclpy.qos import DurabilityPolicy, QoSProfile, ReliabilityPolicy
+
+        try:
+            kind = message_class(TREE_LOG[1])
+            self.tree_log_topic = TREE_LOG
+            change = message_class("nav2_msgs/msg/BehaviorTreeStatusChange")
+            if "uid" not in change.get_fields_and_field_types():
+                self.tree_log_distro = "humble"
+        except DriverError:  # no nav2_msgs here (the Jazzy wheels have none)
+            kind = message_class(TREE_LOG_JSON[1])
+            self.tree_log_topic = TREE_LOG_JSON
+        qos = QoSProfile(
+            depth=TREE_LOG_DEPTH,
+            reliability=ReliabilityPolicy.RELIABLE,
+            durability=DurabilityPolicy.TRANSIENT_LOCAL,
+        )
+        self._tree_log = self.graph.node.create_publisher(kind, self.tree_log_topic[0], qos)
+
+    def publish_tree_log(self, data: bytes) -> None:
+        """Publish one serialized (CDR) message of ``tree_log_topic``'s type. Never raises:
+        the log must not stop the robot (a failure is logged)."""
+        if self._tree_log is None or self._closed:
+            return
+        try:
+            self._tree_log.publish(data)
+        except Exception as exc:  # noqa: BLE001 - rclpy's own errors; the loop goes on
+            logging.getLogger("waiterbt").error("ros2: the tree log was not published: %s", exc)
+
+    def graph_time_ns(self) -> int:
+        """Now on the robot's time base (its ``/clock`` with ``use_sim_time``), ns."""
+        return round(self._now() * 1e9)
 
     def _wait_graph(self) -> None:
         """Until every reading's topic is on the graph with its type and has spoken, and the
@@ -311,6 +365,11 @@ class Ros2Driver(RosReadings):
         self._closed = True
         with contextlib.suppress(Exception):
             self._confirm_zero()
+        with contextlib.suppress(Exception):  # the last transitions delivered, at most 0.5 s
+            if self._tree_log is not None:
+                from rclpy.duration import Duration
+
+                self._tree_log.wait_for_all_acked(Duration(seconds=0.5))
         self.graph.close()
 
     def _confirm_zero(self) -> None:

@@ -33,6 +33,7 @@ definitions the messages are encoded by: Humble's ``Range`` has no ``variance`` 
 
 from __future__ import annotations
 
+import json
 import math
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any, Protocol
@@ -223,6 +224,29 @@ def status_changes(
 ) -> list[tuple[str, int, str, str]]:
     """A ``BehaviorTreeLog``'s ``event_log``: (node name, uid, previous, current status)."""
     return [(names[tr.uid], tr.uid, tr.previous, tr.status) for tr in transitions]
+
+
+def behavior_tree_log_json(
+    t_ns: int, transitions: Sequence[Transition], names: dict[int, str]
+) -> bytes:
+    """The same message as :func:`behavior_tree_log` (Jazzy's fields, by their names) as JSON
+    in a ``std_msgs/msg/String`` (CDR), for a graph without ``nav2_msgs``."""
+    sec, nanosec = divmod(t_ns, 1_000_000_000)
+    stamp = {"sec": sec, "nanosec": nanosec}
+    log = {
+        "timestamp": stamp,
+        "event_log": [
+            {
+                "timestamp": stamp,
+                "node_name": name,
+                "uid": uid,
+                "previous_status": previous,
+                "current_status": current,
+            }
+            for name, uid, previous, current in status_changes(transitions, names)
+        ],
+    }
+    return CdrWriter().string(json.dumps(log, separators=(",", ":"))).bytes()
 
 
 class RosTopics:
