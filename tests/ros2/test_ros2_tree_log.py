@@ -15,6 +15,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 from pathlib import Path
 
@@ -33,7 +34,7 @@ IR = ROBOTS / "ros2_ir.yaml"
 
 SHORT = """\
 mission: short
-description: 20 cm forward, guarded, then a pause
+description: 20 cm forward, guarded, then a pause (for the late listener to join)
 limits: {speed: 0.1, accel: 0.2, jerk: 0.5}
 duration: 10
 tree:
@@ -41,7 +42,7 @@ tree:
     - reactive_sequence:
         - estop_guard: {range: 0.3, mode: abort}
         - move: {by: [0.2, 0.0]}
-    - wait: {seconds: 0.3}
+    - wait: {seconds: 2.0}
 """
 
 #: what the graph carries without nav2_msgs (the Jazzy wheels have none), and with it
@@ -50,10 +51,20 @@ NAV2_LOG = ("/behavior_tree_log", "nav2_msgs/msg/BehaviorTreeLog")
 
 
 class Listener:
-    def __init__(self, topic: str, kind: str, out: Path):
+    def __init__(self, topic: str, kind: str, out: Path, *options: str):
         self.out = out
         self.proc = subprocess.Popen(
-            [sys.executable, str(LISTENER), "--topic", topic, "--type", kind, "--out", str(out)],
+            [
+                sys.executable,
+                str(LISTENER),
+                "--topic",
+                topic,
+                "--type",
+                kind,
+                "--out",
+                str(out),
+                *options,
+            ],
             env=dict(os.environ),
             stdout=subprocess.DEVNULL,
             stderr=subprocess.PIPE,
@@ -103,8 +114,20 @@ def test_the_tree_s_transitions_are_on_the_graph_as_the_run_had_them(tmp_path, c
     mcap = tmp_path / "run.mcap"
     with RobotProcess(WORLD, IR, tmp_path / "state.json") as bot:
         listener = Listener(topic, kind, tmp_path / "heard.jsonl")
+        # on the graph from the start, subscribing only once the first transitions are out
+        late = Listener(topic, kind, tmp_path / "late.jsonl", "--late")
+
+        def join_late() -> None:
+            deadline = time.monotonic() + 20
+            while not listener.lines() and time.monotonic() < deadline:
+                time.sleep(0.02)
+            late.proc.send_signal(signal.SIGUSR1)
+
+        joiner = threading.Thread(target=join_late, daemon=True)
+        joiner.start()
         try:
             code, summary = run_cli(tmp_path, "ros2", mission, IR, "--record", str(mcap))
+            joiner.join(20)
             # the run's last messages were acknowledged before its node left; give the
             # listener's own process a moment to write them
             deadline = time.monotonic() + 3
@@ -113,6 +136,7 @@ def test_the_tree_s_transitions_are_on_the_graph_as_the_run_had_them(tmp_path, c
                 time.sleep(0.05)
         finally:
             heard, types = listener.stop()
+            heard_late = late.stop()[0]
         state = bot.stop()
     assert code == 0, capsys.readouterr().err
     s = json.loads(summary.read_text())
@@ -129,6 +153,8 @@ def test_the_tree_s_transitions_are_on_the_graph_as_the_run_had_them(tmp_path, c
         for message in heard
     ]
     assert got == expected
+    # transient local: a subscriber that joined after the first messages got them all too
+    assert heard_late == heard
     first = dict((name, current) for name, _uid, _prev, current in got[0])
     assert first["Move"] == "RUNNING" and got[0][0][1] == 1
     assert got[-1][0][3] == "SUCCESS"  # the root, last

@@ -1,9 +1,10 @@
 """A plain rclpy subscriber for the tests, importing nothing of waiterbt: it writes every
 message on one topic of the graph as a JSON line, and the graph's types of that topic.
 
-    python tree_log_listener.py --topic T --type pkg/msg/Type --out FILE
+    python tree_log_listener.py --topic T --type pkg/msg/Type --out FILE [--late]
 
-``FILE`` gets ``{"ready": true}`` once the subscription exists, then one line per message
+``FILE`` gets ``{"ready": true}`` once the subscription exists (``--late``: once the node is
+on the graph; the subscription is made on SIGUSR1), then one line per message
 (a ``std_msgs/msg/String``'s text as it is; a ``nav2_msgs/msg/BehaviorTreeLog`` as its
 fields), and on SIGTERM a last line ``{"types": [...]}`` (the publishers' types on the graph).
 """
@@ -43,6 +44,7 @@ def main() -> None:
     parser.add_argument("--topic", required=True)
     parser.add_argument("--type", required=True)
     parser.add_argument("--out", required=True)
+    parser.add_argument("--late", action="store_true", help="subscribe on SIGUSR1")
     args = parser.parse_args()
     package, _, name = args.type.split("/")
     kind = getattr(importlib.import_module(f"{package}.msg"), name)
@@ -59,10 +61,8 @@ def main() -> None:
         out.write(as_line(msg, args.type) + "\n")
         out.flush()
 
-    node.create_subscription(kind, args.topic, on_message, qos)
-    out.write(json.dumps({"ready": True}) + "\n")
-    out.flush()
     running = [True]
+    subscribe = [not args.late]
     types: set[str] = set()
 
     def stop(*_: object) -> None:
@@ -70,7 +70,17 @@ def main() -> None:
 
     signal.signal(signal.SIGTERM, stop)
     signal.signal(signal.SIGINT, stop)
+    signal.signal(signal.SIGUSR1, lambda *_: subscribe.__setitem__(0, True))
+    subscribed = False
+    if not args.late:
+        node.create_subscription(kind, args.topic, on_message, qos)
+        subscribed = True
+    out.write(json.dumps({"ready": True}) + "\n")
+    out.flush()
     while running[0]:
+        if subscribe[0] and not subscribed:
+            node.create_subscription(kind, args.topic, on_message, qos)
+            subscribed = True
         rclpy.spin_once(node, timeout_sec=0.05)
         types |= {i.topic_type for i in node.get_publishers_info_by_topic(args.topic)}
     out.write(json.dumps({"types": sorted(types)}) + "\n")
