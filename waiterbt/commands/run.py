@@ -87,7 +87,7 @@ def _add_recorder_flags(parser: argparse.ArgumentParser) -> None:
     """A flag per recorder of the registry (``waiterbt/record/registry.py``): the built-ins'
     and every installed plug-in's. A broken plug-in is told when the run starts."""
     from waiterbt.plugins import PluginError
-    from waiterbt.record.registry import BUILTIN, plugin_recorders
+    from waiterbt.record.registry import BUILTIN, OPTIONS, plugin_recorders
 
     kinds = list(BUILTIN)
     try:
@@ -107,6 +107,15 @@ def _add_recorder_flags(parser: argparse.ArgumentParser) -> None:
         except argparse.ArgumentError:
             error = PluginError(f"recorder plug-in {kind.origin}: {kind.flag} is taken")
             parser.set_defaults(_recorder_error=error)
+    for option in OPTIONS:  # what the built-ins read (--ros-distro)
+        parser.add_argument(
+            option.flag,
+            dest=option.dest,
+            choices=option.choices,
+            default=option.default,
+            metavar=option.metavar,
+            help=option.help,
+        )
     parser.set_defaults(_recorder_kinds=kinds)
 
 
@@ -162,7 +171,13 @@ def _recorders(args: argparse.Namespace) -> list[Any]:
     error = getattr(args, "_recorder_error", None)
     if error is not None:
         raise error
-    return chosen(getattr(args, "_recorder_kinds", ()), vars(args))
+    recorders = chosen(getattr(args, "_recorder_kinds", ()), vars(args))
+    from waiterbt.plugins import driver_class
+    from waiterbt.record.graph_tree import GraphTreeLog, publishes_tree_log
+
+    if publishes_tree_log(driver_class(args.driver)):  # (--driver ros2: the tree on its graph)
+        recorders.append(GraphTreeLog())
+    return recorders
 
 
 def _interrupt(signum: int, frame: Any) -> None:
