@@ -1,12 +1,28 @@
 """A robot behind a rosbridge v2 server, for the ``ros`` driver's tests.
 
 Written from rosbridge_suite's ``ROSBRIDGE_PROTOCOL.md`` (the v2.0 protocol: JSON objects with
-an ``op``), not from the driver: a WebSocket server (``websockets``) on 127.0.0.1 handling
-``advertise``, ``unadvertise``, ``publish``, ``subscribe``, ``unsubscribe``, ``set_level`` and
-``call_service`` (``/rosapi/topics`` only), answering refusals with ``status`` messages as the
-protocol describes (a topic established with another type, publishing to a topic not
-advertised, a message that does not conform). Like rosbridge's JSON encoder, it sends the
-floats ``inf`` and ``NaN`` as ``null`` (JSON has neither).
+an ``op``) and from what its ``rosbridge_server`` 2.1 does (its ``websocket_handler.py``,
+``capabilities/`` and ``internal/``), not from the driver: a WebSocket server (``websockets``)
+on 127.0.0.1 handling ``advertise``, ``unadvertise``, ``publish``, ``subscribe``,
+``unsubscribe``, ``set_level`` and ``call_service`` (rosapi's ``/rosapi/topics``,
+``/rosapi/publishers``, ``/rosapi/get_time``). As the real server:
+
+- a client's messages are handled in order by a worker, a little after the socket read them,
+  and those not yet handled when the client closes are **dropped** (``IncomingQueue.finish``):
+  a zero command sent just before closing is lost unless the client waited for an answer;
+- it **never sends ``status``**: a refusal (a topic established with another type,
+  publishing to a topic not advertised, a message that does not conform) is only logged
+  (:attr:`RosbridgeRobot.refusals`);
+- its JSON encoder sends the floats ``inf``, ``-inf`` and ``NaN`` as ``null``; a
+  subscription with ``compression: "cbor"`` gets binary CBOR frames with IEEE doubles and the
+  float arrays as little-endian typed arrays (tag 85), as ``cbor_conversion.py`` packs them;
+- a subscription's QoS is chosen from the publishers rosbridge has discovered when the
+  ``subscribe`` comes: before ``bridge_discovery_s``, a best-effort topic (the ranges and the
+  scan) is subscribed reliable and never hears a message;
+- rosapi lists one type per topic, the first by name of all on the graph, and rosbridge
+  refuses a subscribe or advertise whose type is not that first one: a ``lingering``
+  publisher of another type (as one that was replaced stays on the graph, e.g. for
+  rosbridge's 10 s ``unregister_timeout``) shows for ``linger_s``.
 
 The robot it plays is the test plant (``tests/plant.py``), which imports nothing from
 waiterbt: its own room, omni base with motor lag and ray casting, read from the world file and
@@ -24,7 +40,7 @@ the driver runs with ``use_sim_time``).
 
     with RosbridgeRobot(WORLD_FILE, PROFILE_FILE) as robot:
         ... ws://127.0.0.1:{robot.port} ...
-        robot.commands  # every /cmd_vel received: (wall s, sim s, vx, vy)
+        robot.commands  # every /cmd_vel handled: (wall s it came, sim s, vx, vy)
 """
 
 from __future__ import annotations
@@ -34,12 +50,14 @@ import collections
 import contextlib
 import json
 import math
+import struct
 import threading
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+import cbor2
 from websockets.asyncio.server import ServerConnection, serve
 from websockets.exceptions import ConnectionClosed
 
@@ -51,7 +69,9 @@ LASER_SCAN = "sensor_msgs/msg/LaserScan"
 CLOCK = "rosgraph_msgs/msg/Clock"
 TWIST = "geometry_msgs/msg/Twist"
 TWIST_STAMPED = "geometry_msgs/msg/TwistStamped"
-LEVELS = {"info": 0, "warning": 1, "error": 2, "none": 3}
+#: the float32 sequences of the messages published here (``sensor_msgs/msg/LaserScan``'s):
+#: rosbridge's CBOR packs a ``sequence<float>`` as a typed array, tag 85 (float32 LE)
+FLOAT32_SEQUENCES = ("ranges", "intensities")
 
 
 def _json(value: Any) -> Any:
@@ -65,17 +85,37 @@ def _json(value: Any) -> Any:
     return value
 
 
+def _cbor(value: Any, key: str = "") -> Any:
+    """Message values as rosbridge's CBOR has them: floats as they are (IEEE), float32
+    sequences as typed arrays."""
+    if isinstance(value, dict):
+        return {k: _cbor(v, k) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        if key in FLOAT32_SEQUENCES:
+            return cbor2.CBORTag(85, struct.pack(f"<{len(value)}f", *value))
+        return [_cbor(v) for v in value]
+    return value
+
+
 def _stamp(t: float) -> dict[str, int]:
     sec = math.floor(t)
     return {"sec": int(sec), "nanosec": min(round((t - sec) * 1e9), 999_999_999)}
 
 
+@dataclass
+class _Subscription:
+    topic: str
+    heard: bool  # False: subscribed reliable to a best-effort publisher, hears nothing
+    compression: str
+
+
 @dataclass(eq=False)
 class _Client:
     ws: ServerConnection
-    level: int = LEVELS["error"]
-    subscriptions: dict[str, str] = field(default_factory=dict)  # id -> topic
+    subscriptions: dict[str, _Subscription] = field(default_factory=dict)  # id -> it
     advertised: dict[str, str] = field(default_factory=dict)  # topic -> type
+    # what the socket read and the worker has not yet handled: (when it came, the message)
+    inbox: asyncio.Queue[tuple[float, dict[str, Any]]] = field(default_factory=asyncio.Queue)
 
 
 class RosbridgeRobot:
@@ -94,8 +134,20 @@ class RosbridgeRobot:
         scan_offset: tuple[float, float] = (0.0, 0.0),
         odom_start: tuple[float, float, float] = (2.0, -1.0, 0.5),
         clock_offset_s: float = 0.0,
+        handle_delay_s: float | None = None,
+        rosapi: bool = True,
+        bridge_discovery_s: float = 0.0,
+        rosapi_discovery_s: float = 0.0,
+        lingering: dict[str, str] | None = None,
+        linger_s: float = 10.0,
     ):
-        """``world``: a world file (written out, not randomised); ``robot``: a profile file."""
+        """``world``: a world file (written out, not randomised); ``robot``: a profile file.
+        ``handle_delay_s``: how long after it came a client's message is handled (20 ms on
+        the wall clock, 2 ms in lock step: a slower step would slow the closed loop);
+        ``rosapi``: whether rosapi's services are there; ``bridge_discovery_s`` and
+        ``rosapi_discovery_s``: when (s after start) rosbridge's and rosapi's nodes discover
+        the robot's publishers; ``lingering``: topic -> another type on the graph for the
+        first ``linger_s`` s."""
         if clock not in ("wall", "lockstep"):
             raise ValueError(clock)
         self.profile = Profile.load(robot)
@@ -120,10 +172,26 @@ class RosbridgeRobot:
             self.topics["/clock"] = CLOCK
         self.cmd_topic = p.cmd_topic
         self.cmd_type = p.cmd_type
+        # the sensors publish best effort (qos_profile_sensor_data), the odometry reliable
+        self.best_effort = {t for t, k in self.topics.items() if k in (RANGE, LASER_SCAN)}
+        if handle_delay_s is None:
+            handle_delay_s = 0.02 if clock == "wall" else 0.002
+        self.handle_delay_s = handle_delay_s
+        self.rosapi = rosapi
+        self.bridge_discovery_s = bridge_discovery_s
+        self.rosapi_discovery_s = rosapi_discovery_s
+        self.lingering = dict(lingering or {})
+        self.linger_s = linger_s
+        self._started = time.monotonic()
         # knobs and records for the tests (set and read from the test's thread)
         self.publishing = True  # False: the odometry falls silent
         self.commands: list[tuple[float, float, float, float]] = []
-        self.ops: list[tuple[str, str]] = []  # (op, topic) of every client message
+        self.ops: list[tuple[str, str]] = []  # (op, topic) of every client message read
+        self.handled: list[tuple[str, str]] = []  # (op, topic) of those handled
+        self.dropped: list[int] = []  # per closed client: messages dropped unhandled
+        self.refusals: list[str] = []  # what rosbridge_server would log (it sends no status)
+        # (topic, type, queue_length, compression) of every subscribe handled
+        self.subscribes: list[tuple[str, Any, Any, str]] = []
         self.last_odom_wall: float | None = None
         self.sim_t = 0.0
         self._clients: set[_Client] = set()
@@ -140,6 +208,7 @@ class RosbridgeRobot:
 
     # --- life ---------------------------------------------------------------------------------
     def __enter__(self) -> RosbridgeRobot:
+        self._started = time.monotonic()
         self._thread = threading.Thread(target=self._run, name="rosbridge-robot", daemon=True)
         self._thread.start()
         if not self._ready.wait(10):
@@ -169,7 +238,8 @@ class RosbridgeRobot:
         asyncio.run_coroutine_threadsafe(close_all(), self._loop).result(5)
 
     def wait_for_op(self, op: str, timeout_s: float = 5.0) -> bool:
-        """Wait until a client has sent ``op`` (e.g. the driver's closing ``unadvertise``)."""
+        """Wait until a client has sent ``op`` (e.g. the driver's closing ``unadvertise``),
+        handled or not."""
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
             if any(o == op for o, _ in self.ops):
@@ -218,76 +288,119 @@ class RosbridgeRobot:
 
     # --- the protocol -------------------------------------------------------------------------
     async def _serve(self, ws: ServerConnection) -> None:
+        """One client. As in rosbridge_server: the socket's reader only queues each message
+        (``on_message`` -> ``IncomingQueue.push``); another worker handles them in order,
+        each ``handle_delay_s`` after it came; when the client closes, what is still queued
+        is dropped unhandled (``IncomingQueue.finish``)."""
         client = _Client(ws)
         self._clients.add(client)
+        worker = asyncio.create_task(self._worker(client))
         try:
             async for text in ws:
-                try:
-                    message = json.loads(text)
-                except ValueError:
-                    await self._status(client, "error", "message is not JSON")
-                    continue
-                if not isinstance(message, dict) or "op" not in message:
-                    await self._status(client, "error", "message has no 'op'")
-                    continue
-                await self._handle(client, message)
+                message = self._parse(text)
+                if message is not None:
+                    self.ops.append((str(message["op"]), str(message.get("topic", ""))))
+                    client.inbox.put_nowait((time.monotonic(), message))
         except ConnectionClosed:
             pass
         finally:
             self._clients.discard(client)
+            dropped = client.inbox.qsize()
+            self.dropped.append(dropped)
+            worker.cancel()
+            with contextlib.suppress(asyncio.CancelledError):
+                await worker
 
-    async def _handle(self, client: _Client, m: dict[str, Any]) -> None:
+    def _parse(self, text: str | bytes) -> dict[str, Any] | None:
+        try:
+            message = json.loads(text)
+        except ValueError:
+            self.refusals.append("message is not JSON")
+            return None
+        if not isinstance(message, dict) or "op" not in message:
+            self.refusals.append("message has no 'op'")
+            return None
+        return message
+
+    async def _worker(self, client: _Client) -> None:
+        while True:
+            came, message = await client.inbox.get()
+            await asyncio.sleep(max(0.0, came + self.handle_delay_s - time.monotonic()))
+            self.handled.append((str(message["op"]), str(message.get("topic", ""))))
+            await self._handle(client, message, came)
+
+    def _now(self) -> float:
+        return time.monotonic() - self._started
+
+    def graph_types(self, topic: str) -> list[str]:
+        """Every type on the graph for ``topic``, by name (the ROS 2 graph's order): the
+        robot's, a lingering one's while it lingers."""
+        types = set()
+        if topic == self.cmd_topic:
+            types.add(self.cmd_type)
+        elif topic in self.topics and self._now() >= self.rosapi_discovery_s:
+            types.add(self.topics[topic])
+        linger = self.lingering.get(topic)
+        if linger is not None and self._now() < self.linger_s:
+            types.add(linger)
+        return sorted(types)
+
+    def _refuse(self, text: str) -> None:
+        """rosbridge_server logs a refusal on its node's logger and sends the client nothing
+        (no ``status``)."""
+        self.refusals.append(text)
+
+    async def _handle(self, client: _Client, m: dict[str, Any], came: float) -> None:
         op, topic, ident = m["op"], str(m.get("topic", "")), m.get("id")
-        self.ops.append((op, topic))
         if op == "advertise":
             kind = str(m.get("type", ""))
-            known = self.cmd_type if topic == self.cmd_topic else self.topics.get(topic)
-            if known is not None and known != kind:
-                await self._status(
-                    client,
-                    "error",
+            types = self.graph_types(topic)
+            if types and types[0] != kind:  # (rosbridge compares the first type only)
+                self._refuse(
                     f"Tried to register topic {topic} with type {kind} but it is already "
-                    f"established with type {known}",
-                    ident,
+                    f"established with type {types[0]}"
                 )
                 return
             client.advertised[topic] = kind
         elif op == "unadvertise":
-            if client.advertised.pop(topic, None) is None:
-                await self._status(client, "warning", f"topic {topic} is not advertised", ident)
+            client.advertised.pop(topic, None)
         elif op == "publish":
-            await self._publish_in(client, topic, m.get("msg"), ident)
+            await self._publish_in(client, topic, m.get("msg"), came)
         elif op == "subscribe":
+            self.subscribes.append(
+                (topic, m.get("type"), m.get("queue_length"), m.get("compression", "none"))
+            )
             wanted = m.get("type")
-            known = self.topics.get(topic)
-            if wanted is not None and known is not None and wanted != known:
-                await self._status(
-                    client,
-                    "error",
+            types = self.graph_types(topic)
+            if wanted is not None and types and types[0] != wanted:
+                self._refuse(
                     f"Tried to register topic {topic} with type {wanted} but it is already "
-                    f"established with type {known}",
-                    ident,
+                    f"established with type {types[0]}"
                 )
                 return
-            client.subscriptions[str(ident if ident is not None else topic)] = topic
+            # the QoS: best effort only if rosbridge has discovered a best-effort publisher
+            # by now; a reliable subscription never hears a best-effort publisher
+            heard = topic not in self.best_effort or self._now() >= self.bridge_discovery_s
+            key = str(ident if ident is not None else topic)
+            client.subscriptions[key] = _Subscription(
+                topic, heard, str(m.get("compression", "none"))
+            )
         elif op == "unsubscribe":
             if ident is not None:
                 client.subscriptions.pop(str(ident), None)
             else:
-                for key in [k for k, t in client.subscriptions.items() if t == topic]:
+                for key in [k for k, s in client.subscriptions.items() if s.topic == topic]:
                     del client.subscriptions[key]
         elif op in ("set_level", "set_status_level"):
-            level = m.get("level")
-            if level in LEVELS:
-                client.level = LEVELS[level]
+            pass
         elif op == "call_service":
             await self._call_service(client, m)
         else:
-            await self._status(client, "error", f"unknown operation '{op}'", ident)
+            self._refuse(f"unknown operation '{op}'")
 
-    async def _publish_in(self, client: _Client, topic: str, msg: Any, ident: Any) -> None:
+    async def _publish_in(self, client: _Client, topic: str, msg: Any, came: float) -> None:
         if topic not in client.advertised:
-            await self._status(client, "error", f"cannot publish to {topic}: not advertised", ident)
+            self._refuse(f"cannot publish to {topic}: not advertised")
             return
         if topic != self.cmd_topic:
             return
@@ -298,51 +411,61 @@ class RosbridgeRobot:
             if self.cmd_type == TWIST_STAMPED:
                 msg["header"]["stamp"]["sec"]  # noqa: B018 - the field must be there
         except (KeyError, TypeError, ValueError):
-            await self._status(
-                client, "error", f"message on {topic} does not conform to {self.cmd_type}", ident
-            )
+            self._refuse(f"message on {topic} does not conform to {self.cmd_type}")
             return
-        self.commands.append((time.monotonic(), self.sim_t, vx, vy))
+        self.commands.append((came, self.sim_t, vx, vy))  # (when it came: the driver's time)
         self.base.ux, self.base.uy = vx, vy
         if self._wake is not None and self.clock == "lockstep":
             self._pending.append((vx, vy))
             self._wake.set()
 
     async def _call_service(self, client: _Client, m: dict[str, Any]) -> None:
+        """rosapi's services (when ``rosapi``): topics with the first type of each, the
+        publishers of a topic, the time. Anything else, or without rosapi: "does not exist"
+        (``result: false``), as rosbridge answers a service that is not on the graph."""
         service = m.get("service")
+        args = m.get("args") or {}
         reply: dict[str, Any] = {"op": "service_response", "service": service}
         if m.get("id") is not None:
             reply["id"] = m["id"]
-        if service == "/rosapi/topics":
-            names = sorted(self.topics) + [self.cmd_topic]
-            types = [self.topics.get(t, self.cmd_type) for t in names]
+        names = [t for t in sorted(set(self.topics) | {self.cmd_topic} | set(self.lingering))]
+        names = [t for t in names if self.graph_types(t)]
+        if self.rosapi and service == "/rosapi/topics":
+            types = [self.graph_types(t)[0] for t in names]
             reply.update(values={"topics": names, "types": types}, result=True)
+        elif self.rosapi and service == "/rosapi/publishers":
+            topic = str(args.get("topic", "")) if isinstance(args, dict) else ""
+            seen = topic in self.topics and self._now() >= self.rosapi_discovery_s
+            reply.update(values={"publishers": ["/robot"] if seen else []}, result=True)
+        elif self.rosapi and service == "/rosapi/get_time":
+            reply.update(values={"time": _stamp(time.time())}, result=True)
         else:
             reply.update(values=f"Service {service} does not exist", result=False)
         await self._send(client, reply)
-
-    async def _status(self, client: _Client, level: str, text: str, ident: Any = None) -> None:
-        if LEVELS[level] < client.level:
-            return
-        message: dict[str, Any] = {"op": "status", "level": level, "msg": text}
-        if ident is not None:
-            message["id"] = ident
-        await self._send(client, message)
 
     async def _send(self, client: _Client, message: dict[str, Any]) -> None:
         with contextlib.suppress(ConnectionClosed):
             await client.ws.send(json.dumps(message, allow_nan=False))
 
     async def _out(self, topic: str, msg: dict[str, Any]) -> None:
-        """Publish ``msg`` on ``topic`` to every client subscribed to it."""
-        text = None
+        """Publish ``msg`` on ``topic`` to every client whose subscription hears it: as JSON
+        (rosbridge's encoder: non-finite floats as null) or, with ``compression: "cbor"``,
+        as a binary CBOR frame (IEEE doubles; float arrays as little-endian typed arrays)."""
+        frames: dict[str, str | bytes] = {}
         for client in list(self._clients):
-            if topic in client.subscriptions.values():
-                if text is None:
-                    body = {"op": "publish", "topic": topic, "msg": _json(msg)}
-                    text = json.dumps(body, allow_nan=False)
+            for sub in list(client.subscriptions.values()):
+                if sub.topic != topic or not sub.heard:
+                    continue
+                cbor = sub.compression in ("cbor", "cbor-raw")
+                kind = "cbor" if cbor else "json"
+                if kind not in frames:
+                    body = {"op": "publish", "topic": topic}
+                    if cbor:
+                        frames[kind] = cbor2.dumps({**body, "msg": _cbor(msg)})
+                    else:
+                        frames[kind] = json.dumps({**body, "msg": _json(msg)}, allow_nan=False)
                 with contextlib.suppress(ConnectionClosed):
-                    await client.ws.send(text)
+                    await client.ws.send(frames[kind])
 
     # --- the robot ----------------------------------------------------------------------------
     async def _realtime(self) -> None:

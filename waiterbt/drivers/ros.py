@@ -25,10 +25,22 @@ error from rosbridge; or a message without the type's fields) is a
 :class:`~waiterbt.core.errors.DriverError` naming the topic: the driver commands zero while
 the link is up and raises; later calls command zero and raise the same error again.
 
-rosbridge's JSON turns ``inf`` and ``NaN`` into ``null`` (JSON has neither), so a ``null``
-range is ambiguous: :class:`RangeDecoder` reads it as "too close" when the sensor's last
-reading was in the near half of its span, else "nothing seen"; a ``null`` ray of a scan is "no
-return". Real floats (``inf``, ``-inf``, ``nan``) are taken as REP 117 defines them.
+rosbridge's JSON turns ``inf`` and ``NaN`` into ``null`` (JSON has neither), so the ranges
+and scans are subscribed with rosbridge's ``compression: "cbor"``: binary CBOR frames whose
+floats are IEEE doubles (``-inf`` too close, ``+inf`` nothing seen, ``NaN`` no data, as REP
+117 defines them), decoded here with :mod:`cbor2` (roslibpy has no binary frames). Only if
+that hook cannot be installed does a range come as JSON, and then :class:`RangeDecoder` reads a
+``null`` by the sensor's last reading (see its doc).
+
+Start-up and shut-down follow what the real ``rosbridge_server`` does (``docs/ros2.md``):
+before subscribing, the driver waits until ``rosapi`` lists every reading's topic with
+publishers and the profile's type (rosbridge picks a subscription's QoS from the publishers
+it has discovered when the ``subscribe`` comes: too early, and a best-effort publisher is
+never heard); a topic still silent after half the wait is subscribed once more. On close, the
+zero command is confirmed before the link goes: rosbridge handles a client's messages in
+order on one thread and drops the unhandled ones when the client closes, so the driver waits
+for the answer to a service call (``/rosapi/get_time``; any answer, even "does not exist",
+comes only after the zero before it was handled), then unadvertises and closes.
 """
 
 from __future__ import annotations
@@ -37,6 +49,7 @@ import contextlib
 import logging
 import math
 import socket
+import struct
 import threading
 import time
 from collections.abc import Callable, Sequence
@@ -60,6 +73,24 @@ CLOCK = "rosgraph_msgs/msg/Clock"
 CLOCK_TOPIC = "/clock"
 #: how long open() waits for the first message of every topic, at least (s)
 FIRST_MESSAGE_TIMEOUT_S = 2.0
+#: the service whose answer confirms, on close, that rosbridge handled the zero before it
+CONFIRM_SERVICE = "/rosapi/get_time"
+#: how long close() waits for that answer (s)
+CONFIRM_TIMEOUT_S = 1.0
+#: how long a reading topic that rosapi lists with another type is watched before that is a
+#: fault (s): rosapi lists one type per topic, the first by name of every type on the graph,
+#: and a publisher of another type that was replaced stays on the graph for about 10 s
+#: (rosbridge's own ``unregister_timeout``)
+STALE_TYPE_S = 12.0
+#: rosbridge's typed arrays in CBOR (draft-ietf-cbor-array-tags; rosbridge packs them
+#: little-endian): tag -> struct format of one element
+CBOR_TYPED_ARRAYS = {
+    64: "B", 69: "<H", 70: "<I", 71: "<Q", 72: "b", 77: "<h", 78: "<i", 79: "<q",
+    85: "<f", 86: "<d",
+}  # fmt: skip
+
+
+_NO_ROSAPI = object()
 
 
 def connect_error(url: str) -> DriverError:
@@ -83,6 +114,39 @@ def to_stamp(t_s: float) -> dict[str, int]:
     """Seconds -> a ROS 2 ``builtin_interfaces/msg/Time``."""
     sec = math.floor(t_s)
     return {"sec": int(sec), "nanosec": min(int(round((t_s - sec) * 1e9)), 999_999_999)}
+
+
+def _typed_arrays(value: Any) -> Any:
+    """rosbridge's typed arrays (tagged little-endian byte strings) -> lists of numbers,
+    through dicts and lists (after decoding: cbor2's tag hook changed its arguments
+    between versions)."""
+    import cbor2
+
+    if isinstance(value, dict):
+        return {k: _typed_arrays(v) for k, v in value.items()}
+    if isinstance(value, list):
+        return [_typed_arrays(v) for v in value]
+    if isinstance(value, cbor2.CBORTag):
+        fmt = CBOR_TYPED_ARRAYS.get(value.tag)
+        data = value.value
+        if fmt is None or not isinstance(data, (bytes, bytearray)):
+            return value
+        size = struct.calcsize(fmt)
+        if len(data) % size:
+            raise ValueError(f"CBOR typed array (tag {value.tag}) of {len(data)} bytes")
+        return list(struct.unpack(f"<{len(data) // size}{fmt[-1]}", data))
+    return value
+
+
+def decode_cbor(payload: bytes) -> dict[str, Any]:
+    """One binary rosbridge frame (``compression: "cbor"``) -> the protocol message, with
+    rosbridge's typed arrays as lists and its floats as they were (``-inf``, ``inf``, ``nan``)."""
+    import cbor2
+
+    message = _typed_arrays(cbor2.loads(payload))
+    if not isinstance(message, dict):
+        raise ValueError("a CBOR frame that is not a map")
+    return message
 
 
 def _number(value: Any) -> float:
@@ -404,6 +468,14 @@ class RosDriver(RosReadings):
         self._lock = threading.RLock()
         self._clock_moved = threading.Condition(self._lock)
         self._topics: list[Any] = []
+        # topic -> (roslibpy topic, kind, handler, in CBOR): for a second subscribe
+        self._subs: dict[str, tuple[Any, str, Callable[[dict[str, Any]], None], bool]] = {}
+        self._cbor = False  # binary CBOR frames are decoded (the hook is installed)
+        self._rosapi = False  # rosapi answered at open
+        self._publishers: dict[str, list[str]] = {}  # topic -> the nodes rosapi lists
+        self._resubscribed: list[str] = []
+        #: whether close() saw rosbridge answer after the zero (None: not closed, or no link)
+        self.zero_confirmed: bool | None = None
 
     # --- opening -----------------------------------------------------------------------------
     @classmethod
@@ -426,8 +498,8 @@ class RosDriver(RosReadings):
 
         cfg = self.cfg
         self.ros.on("close", self._on_close)
-        self.ros.factory.on_ready(self._install_status_handler)
-        self._check_listed_types()
+        self.ros.factory.on_ready(self._install_hooks)
+        self._await_graph()
         self._cmd = roslibpy.Topic(
             self.ros, cfg.cmd_topic, cfg.cmd_type, queue_size=1, reconnect_on_close=False
         )
@@ -435,11 +507,12 @@ class RosDriver(RosReadings):
         if cfg.use_sim_time:
             self._subscribe(CLOCK_TOPIC, CLOCK, self._on_clock)
         self._subscribe(cfg.odom_topic, ODOMETRY, self._on_odom)
+        # the ranges in CBOR: its floats keep -inf (too close) apart from +inf (nothing seen)
         if cfg.source == "scan":
-            self._subscribe(cfg.scan_topic, LASER_SCAN, self._on_scan)
+            self._subscribe(cfg.scan_topic, LASER_SCAN, self._on_scan, cbor=True)
         else:
             for i, topic in enumerate(cfg.range_topics):
-                self._subscribe(topic, RANGE, self._range_handler(i))
+                self._subscribe(topic, RANGE, self._range_handler(i), cbor=True)
         self._wait_first()  # (raises a clock too far from ours, seen in the first stamps)
         if not cfg.use_sim_time:  # (on simulated time a command would start a step early)
             self._publish(0.0, 0.0)
@@ -448,31 +521,89 @@ class RosDriver(RosReadings):
             if cfg.use_sim_time:
                 self._sim_start = self._next_tick = self._sim_now
 
-    def _check_listed_types(self) -> None:
-        """A topic that ``rosapi`` lists with another type than the profile's is a fault: the
-        real rosbridge_server does not answer a wrong type with a ``status`` error. Asked
-        before the command is advertised, so the command topic's type is the robot's."""
+    def _expected(self) -> list[tuple[str, str]]:
+        """(topic, type) of the command and of every reading, as the profile has them."""
         cfg = self.cfg
-        expected = [(cfg.cmd_topic, cfg.cmd_type), (cfg.odom_topic, ODOMETRY)]
-        if cfg.source == "scan":
-            expected.append((cfg.scan_topic, LASER_SCAN))
-        else:
-            expected += [(t, RANGE) for t in cfg.range_topics]
-        listed = _listed_topics(self.ros)  # {} without rosapi: the fields are checked instead
-        for topic, kind in expected:
-            have = listed.get(topic)
-            if have and have != kind:
-                raise DriverError(
-                    f"rosbridge {self.url}", topic, f"rosapi lists it as {have}, not {kind}"
-                )
+        return [(cfg.cmd_topic, cfg.cmd_type), *topics_of(cfg, clock=False)]
 
-    def _subscribe(self, topic: str, kind: str, handler: Callable[[dict[str, Any]], None]) -> None:
+    def _await_graph(self) -> None:
+        """Before the command is advertised and anything subscribed: wait (up to
+        ``connect_timeout``) until ``rosapi`` lists every reading's topic with publishers,
+        and every topic with the profile's type.
+
+        Why: rosbridge chooses a subscription's QoS from the publishers *it* has discovered
+        when the ``subscribe`` comes (reliable when it knows none), and a reliable
+        subscription never hears a best-effort publisher (a sensor's usual QoS); and
+        ``rosapi`` lists one type per topic (the first by name of every type on the graph),
+        so a publisher of another type that was just replaced shows for about 10 s: a
+        reading listed with another type is watched up to :data:`STALE_TYPE_S` before it is a
+        fault, the command topic up to ``connect_timeout`` (a wrong ``cmd_type`` must stop
+        the run soon). The real rosbridge_server answers a wrong type with no ``status``:
+        this check is what finds it. Without rosapi nothing is waited for (the fields of the
+        messages are checked instead)."""
+        cfg = self.cfg
+        start = time.monotonic()
+        readings = [t for t, _ in topics_of(cfg, clock=False)]
+        while True:
+            listed = _listed_topics(self.ros, None)
+            if listed is None:  # no rosapi
+                return
+            self._rosapi = True
+            now = time.monotonic() - start
+            wrong = [(t, k, listed[t]) for t, k in self._expected() if listed.get(t, k) != k]
+            unlisted = [t for t in readings if t not in listed]
+            for topic in readings:
+                if topic in listed and not self._publishers.get(topic):
+                    self._publishers[topic] = _publishers_of(self.ros, topic)
+            silent = [t for t in readings if t in listed and not self._publishers.get(t)]
+            for topic, kind, have in wrong:
+                limit = cfg.connect_timeout_s if topic == cfg.cmd_topic else STALE_TYPE_S
+                if now > limit:
+                    raise DriverError(
+                        f"rosbridge {self.url}",
+                        topic,
+                        f"rosapi lists it as {have}, not {kind} (for {limit:g} s; rosapi shows "
+                        f"one type per topic: if a {have} publisher was replaced just now, "
+                        "it can stay on the graph about 10 s, run again)",
+                    )
+            if not wrong and not unlisted and not silent:
+                return
+            # (a wrong type is waited for to its own limit)
+            if now > cfg.connect_timeout_s and (unlisted or silent) and not wrong:
+                raise DriverError(
+                    f"rosbridge {self.url}",
+                    ", ".join(unlisted + silent),
+                    f"no publisher on the graph (rosapi lists none after "
+                    f"{cfg.connect_timeout_s:g} s): is the robot's driver running?",
+                )
+            time.sleep(0.1)
+
+    def _subscribe(
+        self,
+        topic: str,
+        kind: str,
+        handler: Callable[[dict[str, Any]], None],
+        cbor: bool = False,
+    ) -> None:
         import roslibpy
 
         # queue_length 0: rosbridge sends each message as it comes, queueing none
         sub = roslibpy.Topic(self.ros, topic, kind, queue_length=0, reconnect_on_close=False)
+        if cbor and self._cbor:
+            sub.compression = "cbor"  # (roslibpy's own check knows only png and none)
         sub.subscribe(self._guard(topic, kind, handler))
         self._topics.append(sub)
+        self._subs[topic] = (sub, kind, handler, cbor)
+
+    def _resubscribe(self, topic: str) -> None:
+        """Subscribe ``topic`` once more: rosbridge drops its subscriber when the last client
+        unsubscribes, and makes a new one, with the QoS of the publishers it knows now."""
+        sub, kind, handler, cbor = self._subs[topic]
+        with contextlib.suppress(Exception):
+            sub.unsubscribe()
+        self._topics.remove(sub)
+        self._subscribe(topic, kind, handler, cbor)
+        self._resubscribed.append(topic)
 
     def _topic_names(self) -> list[str]:
         cfg = self.cfg
@@ -481,9 +612,12 @@ class RosDriver(RosReadings):
         return ([CLOCK_TOPIC] if cfg.use_sim_time else []) + names
 
     def _wait_first(self) -> None:
-        """Until every topic has spoken once; a DriverError names those that did not."""
+        """Until every topic has spoken once; a topic still silent after half the wait is
+        subscribed once more (:meth:`_resubscribe`). A DriverError names those that did not,
+        with what rosapi says of their publishers."""
         wait_s = max(FIRST_MESSAGE_TIMEOUT_S, 5 * self.max_age_s)
-        deadline = time.monotonic() + wait_s
+        start = time.monotonic()
+        again = False
         while True:
             with self._lock:
                 if self._async_fault is not None:
@@ -491,14 +625,34 @@ class RosDriver(RosReadings):
                 missing = self._missing()
             if not missing:
                 return
-            if time.monotonic() > deadline:
+            elapsed = time.monotonic() - start
+            if not again and elapsed > wait_s / 2:
+                again = True
+                for topic in missing:
+                    if topic in self._subs:
+                        self._resubscribe(topic)
+            if elapsed > wait_s:
                 raise DriverError(
-                    f"rosbridge {self.url}",
-                    ", ".join(missing),
-                    f"no message within {wait_s:g} s (is the topic published? "
-                    "try: waiterbt probe ros --robot FILE)",
+                    f"rosbridge {self.url}", ", ".join(missing), self._silence(wait_s, missing)
                 )
             time.sleep(0.01)
+
+    def _silence(self, wait_s: float, missing: list[str]) -> str:
+        """Why no message came, as far as rosapi can tell."""
+        if not self._rosapi:
+            return (
+                f"no message within {wait_s:g} s, and no rosapi to ask whether it is "
+                "published (try: waiterbt probe ros --robot FILE)"
+            )
+        published = [t for t in missing if self._publishers.get(t)]
+        if len(published) == len(missing):
+            return (
+                f"no message within {wait_s:g} s though rosapi lists publishers of it "
+                "(subscribed twice): rosbridge subscribes with the QoS of the publishers it "
+                "has discovered, and a reliable subscription never hears a best-effort "
+                "publisher; restart rosbridge_server, or check 'ros2 topic info -v'"
+            )
+        return f"no message within {wait_s:g} s and no publisher of it on the graph (rosapi)"
 
     # --- callbacks (rosbridge's thread) ------------------------------------------------------
     def _guard(
@@ -565,13 +719,45 @@ class RosDriver(RosReadings):
         if not self._closed:
             self._set_fault(DriverError(f"rosbridge {self.url}", None, "lost the connection"))
 
-    def _install_status_handler(self, proto: Any) -> Any:
-        # roslibpy has no public hook for rosbridge's "status" op (it logs "no handler"): set
-        # the protocol's handler for it; without one, wrong types are still caught by their
-        # missing fields
+    def _install_hooks(self, proto: Any) -> Any:
+        """Hooks roslibpy lacks, on its protocol object: a handler for rosbridge's ``status``
+        op (it logs "no handler"; the real rosbridge_server sends none, a wrong type is found
+        from rosapi instead), and binary frames, which roslibpy refuses (``compression:
+        "cbor"``): decoded with cbor2 and handed to roslibpy's own handlers."""
         handlers = getattr(proto, "_message_handlers", None)
-        if isinstance(handlers, dict):
-            handlers["status"] = self._on_status
+        if not isinstance(handlers, dict):
+            return proto
+        handlers["status"] = self._on_status
+        text_frame = getattr(proto, "on_message", None)
+        if text_frame is None:
+            return proto
+        try:
+            import cbor2  # noqa: F401 - the ros extra's (roslibpy's autobahn needs it too)
+        except ImportError:  # pragma: no cover - then the ranges come as JSON
+            return proto
+
+        def on_frame(payload: bytes, is_binary: bool) -> None:
+            try:
+                if not is_binary:
+                    text_frame(payload)
+                    return
+                import roslibpy
+
+                message = decode_cbor(payload)
+                handler = handlers.get(message.get("op"))
+                if handler is not None:
+                    handler(roslibpy.Message(message))
+            except Exception as exc:  # noqa: BLE001 - a frame that cannot be read is a fault
+                self._set_fault(
+                    DriverError(
+                        f"rosbridge {self.url}",
+                        None,
+                        f"a frame that cannot be read ({type(exc).__name__}: {exc})",
+                    )
+                )
+
+        proto.onMessage = on_frame
+        self._cbor = True
         return proto
 
     def _on_status(self, message: dict[str, Any]) -> None:
@@ -646,12 +832,21 @@ class RosDriver(RosReadings):
             self._publish(0.0, 0.0)
 
     def close(self) -> None:
-        """Zero, unadvertise, unsubscribe, disconnect. Safe to call twice."""
+        """Zero, confirmed; then unadvertise, unsubscribe, disconnect. Safe to call twice.
+
+        rosbridge drops what a client sent and it has not yet handled when the client
+        closes (the zero among it, most of the time), and handles the rest in order: so
+        the zero is followed by a service call, whose answer (any answer) says the zero
+        was handled, before the link goes. The base's own command timeout covers a link that
+        is already gone."""
         if self._closed:
             return
         self._closed = True
         with contextlib.suppress(Exception):
             self._publish(0.0, 0.0)
+        with contextlib.suppress(Exception):
+            if self._cmd is not None and self.ros.is_connected:
+                self.zero_confirmed = _round_trip(self.ros, CONFIRM_TIMEOUT_S)
         with contextlib.suppress(Exception):
             if self._cmd is not None and self.ros.is_connected:
                 self._cmd.unadvertise()
@@ -814,8 +1009,9 @@ def probe_topics(
             ros.close()
 
 
-def _listed_topics(ros: Any) -> dict[str, str]:
-    """Topic -> type from rosapi (``/rosapi/topics``), or {} when rosapi does not answer."""
+def _listed_topics(ros: Any, unanswered: Any = _NO_ROSAPI) -> Any:
+    """Topic -> type from rosapi (``/rosapi/topics``), or ``unanswered`` (``{}`` unless told)
+    when rosapi does not answer."""
     import roslibpy
 
     service = roslibpy.Service(ros, "/rosapi/topics", "rosapi_msgs/srv/Topics")
@@ -823,7 +1019,36 @@ def _listed_topics(ros: Any) -> dict[str, str]:
         values = service.call(roslibpy.ServiceRequest({}), timeout=2.0)
         return dict(zip(values["topics"], values["types"]))
     except Exception:
-        return {}
+        return {} if unanswered is _NO_ROSAPI else unanswered
+
+
+def _publishers_of(ros: Any, topic: str) -> list[str]:
+    """The nodes rosapi lists as publishing ``topic`` (``/rosapi/publishers``), [] if none or
+    no answer."""
+    import roslibpy
+
+    service = roslibpy.Service(ros, "/rosapi/publishers", "rosapi_msgs/srv/Publishers")
+    try:
+        values = service.call(roslibpy.ServiceRequest({"topic": topic}), timeout=2.0)
+        return [str(p) for p in values["publishers"]]
+    except Exception:
+        return []
+
+
+def _round_trip(ros: Any, timeout_s: float) -> bool:
+    """Call :data:`CONFIRM_SERVICE` and wait for its answer: True once rosbridge answered
+    (a result or an error: either comes only after every message sent before it was
+    handled), False after ``timeout_s``."""
+    import roslibpy
+
+    answered = threading.Event()
+    service = roslibpy.Service(ros, CONFIRM_SERVICE, "rosapi_msgs/srv/GetTime")
+    service.call(
+        roslibpy.ServiceRequest({}),
+        callback=lambda *_: answered.set(),
+        errback=lambda *_: answered.set(),
+    )
+    return answered.wait(timeout_s)
 
 
 def _fmt(value: float) -> str:
