@@ -84,6 +84,14 @@ class NodeRobot:
 
         self.url = url
         self.proc = RobotProcess(WORLD, IR, tmp / "state.json")
+        # its stderr, read all along (a full pipe would stop the node)
+        self.err: list[str] = []
+        pipe = self.proc.proc.stderr
+        threading.Thread(target=lambda: self.err.extend(pipe), daemon=True).start()
+
+    def alive(self) -> str:
+        code = self.proc.proc.poll()
+        return "" if code is None else f"the robot node exited {code}: {''.join(self.err)[-300:]}"
 
     def start_run(self) -> None:
         self.proc.proc.send_signal(signal.SIGUSR2)
@@ -149,6 +157,9 @@ def main(argv: list[str] | None = None) -> int:
                 zero_n += zero
                 good += named and zero
                 print(f"run {run}: exit {code}, last command {last}  {err.getvalue().strip()[:90]}")
+                if getattr(robot, "alive", lambda: "")():
+                    print(robot.alive())
+                    break
                 robot.silence(False)
                 time.sleep(0.2)
         finally:
