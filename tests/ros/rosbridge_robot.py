@@ -140,6 +140,8 @@ class RosbridgeRobot:
         rosapi_discovery_s: float = 0.0,
         lingering: dict[str, str] | None = None,
         linger_s: float = 10.0,
+        sim_start_s: float = 0.0,
+        clock_silent_s: float = 0.0,
     ):
         """``world``: a world file (written out, not randomised); ``robot``: a profile file.
         ``handle_delay_s``: how long after it came a client's message is handled (20 ms on
@@ -147,7 +149,10 @@ class RosbridgeRobot:
         ``rosapi``: whether rosapi's services are there; ``bridge_discovery_s`` and
         ``rosapi_discovery_s``: when (s after start) rosbridge's and rosapi's nodes discover
         the robot's publishers; ``lingering``: topic -> another type on the graph for the
-        first ``linger_s`` s."""
+        first ``linger_s`` s; ``sim_start_s``: the simulated clock's start (lockstep; a
+        simulator's is rarely 0); ``clock_silent_s``: no ``/clock`` until that long after
+        the first subscribe to it, while the sensors speak (rosbridge keeps no order between
+        topics)."""
         if clock not in ("wall", "lockstep"):
             raise ValueError(clock)
         self.profile = Profile.load(robot)
@@ -193,7 +198,9 @@ class RosbridgeRobot:
         # (topic, type, queue_length, compression) of every subscribe handled
         self.subscribes: list[tuple[str, Any, Any, str]] = []
         self.last_odom_wall: float | None = None
-        self.sim_t = 0.0
+        self.sim_t = sim_start_s
+        self.clock_silent_s = clock_silent_s
+        self._clock_subscribed: float | None = None
         self._clients: set[_Client] = set()
         self._loop: asyncio.AbstractEventLoop | None = None
         self._stop: asyncio.Event | None = None
@@ -370,6 +377,8 @@ class RosbridgeRobot:
             self.subscribes.append(
                 (topic, m.get("type"), m.get("queue_length"), m.get("compression", "none"))
             )
+            if topic == "/clock" and self._clock_subscribed is None:
+                self._clock_subscribed = time.monotonic()
             wanted = m.get("type")
             types = self.graph_types(topic)
             if wanted is not None and types and types[0] != wanted:
@@ -489,7 +498,7 @@ class RosbridgeRobot:
                 try:
                     await asyncio.wait_for(self._wake.wait(), 0.02)
                 except asyncio.TimeoutError:
-                    await self._out("/clock", {"clock": _stamp(self.sim_t)})
+                    await self._clock_out()
                     await self._sensors(self.sim_t, force=True)  # idle: say it again
                 continue
             self.base.ux, self.base.uy = self._pending.popleft()
@@ -497,6 +506,13 @@ class RosbridgeRobot:
             self.sim_t = round(self.sim_t + self.tick_s, 9)
             # the sensors first: a node that wakes on the clock finds this step's data
             await self._sensors(self.sim_t, force=False)
+            await self._clock_out()
+
+    async def _clock_out(self) -> None:
+        since = self._clock_subscribed
+        if self.clock_silent_s <= 0 or (
+            since is not None and time.monotonic() - since >= self.clock_silent_s
+        ):
             await self._out("/clock", {"clock": _stamp(self.sim_t)})
 
     async def _sensors(self, stamp_t: float, force: bool) -> None:

@@ -315,3 +315,22 @@ def test_the_robot_never_sends_status(tmp_path):
     assert [r["op"] for r in replies] == ["service_response"], replies
     assert len(refusals) == 3, refusals
     assert math.isfinite(replies[0]["values"]["time"]["sec"])
+
+
+def test_on_simulated_time_readings_before_the_first_clock_are_not_a_clock_fault(tmp_path):
+    """rosbridge keeps no order between topics: the odometry of a simulation whose clock is
+    at 1000 s may come before its first /clock. Seen with the real server and the rclpy
+    robot (the lidar profile: 'the robot's clock is 1000.000 s ahead of ours')."""
+    from waiterbt.drivers.ros import RosDriver
+
+    with RosbridgeRobot(WORLD, IR, clock="lockstep", sim_start_s=1000.0, clock_silent_s=1.0) as bot:
+        profile = load_robot(profile_for(IR, bot.url, tmp_path, use_sim_time=True))
+        driver = RosDriver.open(profile)
+        try:
+            seen = driver.read()
+            driver.command(0.0, 0.0)
+            driver.advance(0.05)
+            driver.read()
+        finally:
+            driver.close()
+    assert seen.pose == pytest.approx((0.0, 0.0), abs=1e-6)

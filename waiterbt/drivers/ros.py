@@ -654,6 +654,14 @@ class RosDriver(RosReadings):
             )
         return f"no message within {wait_s:g} s and no publisher of it on the graph (rosapi)"
 
+    def _received(self, stamp: float | None, topic: str) -> Reading:
+        """As :meth:`RosReadings._received`; but with ``use_sim_time``, a stamped message that
+        comes before the first ``/clock`` (rosbridge keeps no order between topics) is taken
+        as received at its stamp, the simulation's clock, instead of at 0."""
+        if self.cfg.use_sim_time and self._sim_now is None and stamp is not None:
+            return Reading(stamp, stamp)
+        return super()._received(stamp, topic)
+
     # --- callbacks (rosbridge's thread) ------------------------------------------------------
     def _guard(
         self, topic: str, kind: str, handler: Callable[[dict[str, Any]], None]
