@@ -96,10 +96,13 @@ class NodeRobot:
     def start_run(self) -> None:
         self.proc.proc.send_signal(signal.SIGUSR2)
         time.sleep(0.3)
+        # (a lost zero leaves the last command non-zero: count this run's commands)
+        self._since = self.proc.state()["commands"]
 
     def moving(self) -> bool:
-        cmd = self.proc.state()["last_cmd"]
-        return bool(cmd and cmd[0] > 0)
+        state = self.proc.state()
+        cmd = state["last_cmd"]
+        return state["commands"] > self._since and bool(cmd and cmd[0] > 0)
 
     def silence(self, on: bool) -> None:
         self.proc.proc.send_signal(signal.SIGUSR1 if on else signal.SIGUSR2)

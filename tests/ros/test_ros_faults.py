@@ -134,15 +134,10 @@ def test_a_simulation_without_use_sim_time_is_refused_with_the_fix(tmp_path, cap
 
 
 def test_wrong_cmd_type_is_caught_from_rosapi_without_status_messages(tmp_path, capsys):
-    """The real rosbridge_server sends no ``status`` for a wrong type: the driver asks rosapi
-    for the graph's types before it advertises the command."""
+    """The real rosbridge_server sends no ``status`` for a wrong type (nor does the test robot):
+    the driver asks rosapi for the graph's types before it advertises the command."""
     # the robot's base takes Twist (its profile's cmd_type)
     with RosbridgeRobot(WORLD, IR) as bot:
-
-        async def no_status(*args: object, **kwargs: object) -> None:
-            return None
-
-        bot._status = no_status  # type: ignore[method-assign]
         stamped = "geometry_msgs/msg/TwistStamped"
         profile = profile_for(IR, bot.url, tmp_path, cmd_type=stamped)
         code, _ = _run(tmp_path, profile)
