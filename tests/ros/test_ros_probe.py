@@ -73,3 +73,18 @@ def test_probe_ros_asks_before_moving(tmp_path, capsys, monkeypatch):
 def test_probe_ros_needs_a_robot(capsys):
     assert main(["probe", "ros"]) == 2
     assert "probe ros needs --robot FILE" in capsys.readouterr().err
+
+
+def test_probe_ros_shows_too_close_as_minus_inf(tmp_path, capsys):
+    """1.5 cm from a box the robot publishes -inf on the forward sensors; the probe reads the
+    ranges in CBOR, as the driver does, and shows -inf, not inf (JSON's null)."""
+    from tests.ros.test_ros_real_server import CLOSE_BOX
+
+    world = tmp_path / "box_ahead.yaml"
+    world.write_text(CLOSE_BOX)
+    with RosbridgeRobot(world, ROBOTS / "ros2_ir.yaml") as bot:
+        profile = profile_for(ROBOTS / "ros2_ir.yaml", bot.url, tmp_path)
+        assert main(["probe", "ros", "--robot", str(profile), "--seconds", "1"]) == 0
+    live = capsys.readouterr().out.splitlines()[0]
+    ranges = live.split("ranges")[1].split()
+    assert ranges[3:5] == ["-inf", "-inf"], live

@@ -730,42 +730,22 @@ class RosDriver(RosReadings):
     def _install_hooks(self, proto: Any) -> Any:
         """Hooks roslibpy lacks, on its protocol object: a handler for rosbridge's ``status``
         op (it logs "no handler"; the real rosbridge_server sends none, a wrong type is found
-        from rosapi instead), and binary frames, which roslibpy refuses (``compression:
-        "cbor"``): decoded with cbor2 and handed to roslibpy's own handlers."""
+        from rosapi instead), and binary CBOR frames (:func:`install_cbor`)."""
         handlers = getattr(proto, "_message_handlers", None)
         if not isinstance(handlers, dict):
             return proto
         handlers["status"] = self._on_status
-        text_frame = getattr(proto, "on_message", None)
-        if text_frame is None:
-            return proto
-        try:
-            import cbor2  # noqa: F401 - the ros extra's (roslibpy's autobahn needs it too)
-        except ImportError:  # pragma: no cover - then the ranges come as JSON
-            return proto
 
-        def on_frame(payload: bytes, is_binary: bool) -> None:
-            try:
-                if not is_binary:
-                    text_frame(payload)
-                    return
-                import roslibpy
-
-                message = decode_cbor(payload)
-                handler = handlers.get(message.get("op"))
-                if handler is not None:
-                    handler(roslibpy.Message(message))
-            except Exception as exc:  # noqa: BLE001 - a frame that cannot be read is a fault
-                self._set_fault(
-                    DriverError(
-                        f"rosbridge {self.url}",
-                        None,
-                        f"a frame that cannot be read ({type(exc).__name__}: {exc})",
-                    )
+        def unreadable(exc: Exception) -> None:
+            self._set_fault(
+                DriverError(
+                    f"rosbridge {self.url}",
+                    None,
+                    f"a frame that cannot be read ({type(exc).__name__}: {exc})",
                 )
+            )
 
-        proto.onMessage = on_frame
-        self._cbor = True
+        self._cbor = install_cbor(proto, unreadable)
         return proto
 
     def _on_status(self, message: dict[str, Any]) -> None:
@@ -887,6 +867,37 @@ class RosDriver(RosReadings):
         self.last_command = (float(vx), float(vy))
 
 
+def install_cbor(proto: Any, unreadable: Callable[[Exception], None]) -> bool:
+    """Let roslibpy's protocol object take binary frames, which it refuses: rosbridge's
+    ``compression: "cbor"`` answers, decoded with cbor2 (:func:`decode_cbor`) and handed to
+    roslibpy's own handlers (text frames go on as before). ``unreadable`` gets what a frame
+    that cannot be read raised. False when it cannot be installed (then ask for JSON)."""
+    handlers = getattr(proto, "_message_handlers", None)
+    text_frame = getattr(proto, "on_message", None)
+    if not isinstance(handlers, dict) or text_frame is None:
+        return False
+    try:
+        import cbor2  # noqa: F401 - the ros extra's (roslibpy's autobahn needs it too)
+        import roslibpy
+    except ImportError:  # pragma: no cover - then the ranges come as JSON
+        return False
+
+    def on_frame(payload: bytes, is_binary: bool) -> None:
+        try:
+            if not is_binary:
+                text_frame(payload)
+                return
+            message = decode_cbor(payload)
+            handler = handlers.get(message.get("op"))
+            if handler is not None:
+                handler(roslibpy.Message(message))
+        except Exception as exc:  # noqa: BLE001 - a frame that cannot be read is a fault
+            unreadable(exc)
+
+    proto.onMessage = on_frame
+    return True
+
+
 def _reachable(url: str, timeout_s: float) -> None:
     """A quick TCP check, so a refused or unroutable rosbridge fails at once and clearly."""
     parsed = urlparse(url)
@@ -984,15 +995,25 @@ def probe_topics(
 
             return on_message
 
+        cbor = {"ok": False}
+
+        def unreadable(exc: Exception) -> None:
+            for report in reports.values():
+                if report.expected in (RANGE, LASER_SCAN):
+                    report.error = f"a frame that cannot be read ({type(exc).__name__}: {exc})"
+
         def install(proto: Any) -> Any:
             if isinstance(getattr(proto, "_message_handlers", None), dict):
                 proto._message_handlers["status"] = status
+            cbor["ok"] = install_cbor(proto, unreadable)
             return proto
 
         ros.factory.on_ready(install)
         subs = []
         for topic, kind in topics_of(cfg):
             sub = roslibpy.Topic(ros, topic, kind, queue_length=0, reconnect_on_close=False)
+            if cbor["ok"] and kind in (RANGE, LASER_SCAN):
+                sub.compression = "cbor"  # -inf stays -inf (as in the driver)
             sub.subscribe(handler(topic, kind))
             subs.append(sub)
         start = time.monotonic()
