@@ -183,6 +183,7 @@ class RosbridgeRobot:
             handle_delay_s = 0.02 if clock == "wall" else 0.002
         self.handle_delay_s = handle_delay_s
         self.rosapi = rosapi
+        self.publishers_service = True  # False: /rosapi/publishers "does not exist"
         self.bridge_discovery_s = bridge_discovery_s
         self.rosapi_discovery_s = rosapi_discovery_s
         self.lingering = dict(lingering or {})
@@ -442,7 +443,7 @@ class RosbridgeRobot:
         if self.rosapi and service == "/rosapi/topics":
             types = [self.graph_types(t)[0] for t in names]
             reply.update(values={"topics": names, "types": types}, result=True)
-        elif self.rosapi and service == "/rosapi/publishers":
+        elif self.rosapi and self.publishers_service and service == "/rosapi/publishers":
             topic = str(args.get("topic", "")) if isinstance(args, dict) else ""
             seen = topic in self.topics and self._now() >= self.rosapi_discovery_s
             reply.update(values={"publishers": ["/robot"] if seen else []}, result=True)

@@ -334,3 +334,18 @@ def test_on_simulated_time_readings_before_the_first_clock_are_not_a_clock_fault
         finally:
             driver.close()
     assert seen.pose == pytest.approx((0.0, 0.0), abs=1e-6)
+
+
+def test_a_rosapi_without_its_publishers_service_is_not_waited_for(tmp_path):
+    """rosapi answers /rosapi/topics but not /rosapi/publishers: nobody can tell who
+    publishes, so the driver does not wait for it (and opens)."""
+    from waiterbt.drivers.ros import RosDriver
+
+    with RosbridgeRobot(WORLD, IR) as bot:
+        bot.publishers_service = False
+        start = time.monotonic()
+        driver = RosDriver.open(load_robot(profile_for(IR, bot.url, tmp_path)))
+        took = time.monotonic() - start
+        driver.read()
+        driver.close()
+    assert took < 4.0, took  # not connect_timeout (5 s) and a fault

@@ -472,7 +472,8 @@ class RosDriver(RosReadings):
         self._subs: dict[str, tuple[Any, str, Callable[[dict[str, Any]], None], bool]] = {}
         self._cbor = False  # binary CBOR frames are decoded (the hook is installed)
         self._rosapi = False  # rosapi answered at open
-        self._publishers: dict[str, list[str]] = {}  # topic -> the nodes rosapi lists
+        # topic -> the nodes rosapi lists as its publishers (None: /rosapi/publishers failed)
+        self._publishers: dict[str, list[str] | None] = {}
         self._resubscribed: list[str] = []
         #: whether close() saw rosbridge answer after the zero (None: not closed, or no link)
         self.zero_confirmed: bool | None = None
@@ -553,9 +554,10 @@ class RosDriver(RosReadings):
             wrong = [(t, k, listed[t]) for t, k in self._expected() if listed.get(t, k) != k]
             unlisted = [t for t in readings if t not in listed]
             for topic in readings:
-                if topic in listed and not self._publishers.get(topic):
+                # (asked until it lists some; not again once it failed to answer: None)
+                if topic in listed and self._publishers.get(topic, []) == []:
                     self._publishers[topic] = _publishers_of(self.ros, topic)
-            silent = [t for t in readings if t in listed and not self._publishers.get(t)]
+            silent = [t for t in readings if t in listed and self._publishers.get(t) == []]
             for topic, kind, have in wrong:
                 limit = cfg.connect_timeout_s if topic == cfg.cmd_topic else STALE_TYPE_S
                 if now > limit:
@@ -645,6 +647,11 @@ class RosDriver(RosReadings):
                 "published (try: waiterbt probe ros --robot FILE)"
             )
         published = [t for t in missing if self._publishers.get(t)]
+        if self._publishers and all(self._publishers.get(t) is None for t in missing):
+            return (
+                f"no message within {wait_s:g} s (subscribed twice; rosapi could not say "
+                "who publishes it)"
+            )
         if len(published) == len(missing):
             return (
                 f"no message within {wait_s:g} s though rosapi lists publishers of it "
@@ -1051,9 +1058,9 @@ def _listed_topics(ros: Any, unanswered: Any = _NO_ROSAPI) -> Any:
         return {} if unanswered is _NO_ROSAPI else unanswered
 
 
-def _publishers_of(ros: Any, topic: str) -> list[str]:
-    """The nodes rosapi lists as publishing ``topic`` (``/rosapi/publishers``), [] if none or
-    no answer."""
+def _publishers_of(ros: Any, topic: str) -> list[str] | None:
+    """The nodes rosapi lists as publishing ``topic`` (``/rosapi/publishers``), or None when
+    it does not answer (then nobody can tell: not waited for)."""
     import roslibpy
 
     service = roslibpy.Service(ros, "/rosapi/publishers", "rosapi_msgs/srv/Publishers")
@@ -1061,7 +1068,7 @@ def _publishers_of(ros: Any, topic: str) -> list[str]:
         values = service.call(roslibpy.ServiceRequest({"topic": topic}), timeout=2.0)
         return [str(p) for p in values["publishers"]]
     except Exception:
-        return []
+        return None
 
 
 def _round_trip(ros: Any, timeout_s: float) -> bool:
