@@ -76,6 +76,13 @@ LIMITS = (
     Param("speed", "float", "m/s", 0.1, "top speed of every motion", **_POSITIVE),
     Param("accel", "float", "m/s^2", 0.1, "top acceleration", **_POSITIVE),
     Param("jerk", "float", "m/s^3", 0.1, "top jerk", **_POSITIVE),
+    Param(
+        "profile",
+        "choice",
+        default="s-curve",
+        choices=("s-curve", "slosh"),
+        doc="the S-curve at these limits, or shaped for the robot's glass (docs/motion.md)",
+    ),
 )
 EMERGENCY = (
     Param("accel", "float", "m/s^2", 1.0, "emergency-stop acceleration", **_POSITIVE),
@@ -226,6 +233,7 @@ class _Loader:
             )
             return None
         start = Mark(self.file)
+        self.slosh_profile = False
         self.marks = {k: doc.value_mark(k) for k in doc if isinstance(k, str)}
         top = self.reader.params(doc, TOP, start, "the mission", SECTIONS)
         seed = self.reader.params(
@@ -267,7 +275,7 @@ class _Loader:
             duration_s=top["duration"],
             limits=limits,
             emergency=emergency,
-            profile=top["profile"],
+            profile="slosh" if self.slosh_profile else top["profile"],
             planar=top["planar"],
             seed_profile=SeedProfile(seed["step"], seed["accel_period"], seed["decel_period"]),
             robot_path=robot_path,
@@ -301,6 +309,15 @@ class _Loader:
         self.marks["limits.emergency"] = em_mark
         if values is None or em is None or slosh is False:
             return None, None
+        if values["profile"] == "slosh":
+            if top is not None and top["profile"] != "optimal":
+                self.diags.error(
+                    raw.value_mark("profile") if isinstance(raw, MarkedMap) else mark,
+                    "'profile: slosh' shapes the optimal profile's S-curve",
+                    "use profile: optimal (the default) with it",
+                )
+                return None, None
+            self.slosh_profile = True
         if slosh:
             if robot is None:
                 return None, None

@@ -65,7 +65,7 @@ class Mission:
     duration_s: float | None
     limits: Limits
     emergency: Limits  # speed = limits.speed; accel m/s², jerk m/s³ of the emergency stop
-    profile: str  # "optimal" | "seed"
+    profile: str  # "optimal" | "seed" | "slosh" (limits: {profile: slosh})
     planar: str  # "synchronized" | "manhattan"
     seed_profile: SeedProfile
     robot_path: Path | None  # resolved against the mission file's folder; None: built-in

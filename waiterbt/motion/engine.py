@@ -52,8 +52,10 @@ from waiterbt.motion.limits import (
 )
 from waiterbt.motion.plan import Planner
 from waiterbt.motion.seed import SeedProfile, SeedRun
+from waiterbt.motion.shaping import SHAPERS, ShapedRun, Shaper
+from waiterbt.motion.slosh import Glass
 
-PROFILES = ("optimal", "seed")
+PROFILES = ("optimal", "seed", "slosh")
 PLANAR_MODES = ("synchronized", "manhattan")
 STOP_KINDS = ("smooth", "emergency", "hard")
 
@@ -101,9 +103,12 @@ class MotionEngine:
         planar: ``"synchronized"`` (one straight-line profile) or ``"manhattan"`` (the axes
             independently, docs/motion.md#planar-modes).
         seed_profile: the ``seed`` profile's step and periods.
+        glass: the glass the ``slosh`` profile shapes its commands for (default: the
+            default robot's glass, docs/motion.md#the-slosh-profile).
+        shaper: the ``slosh`` profile's input shaper, one of ``zv``, ``zvd``, ``ei``.
 
     Raises:
-        ValueError: an unknown profile or planar mode.
+        ValueError: an unknown profile, planar mode or shaper.
     """
 
     def __init__(
@@ -113,11 +118,18 @@ class MotionEngine:
         profile: str = "optimal",
         planar: str = "synchronized",
         seed_profile: SeedProfile = SeedProfile(),  # noqa: B008 (frozen, immutable)
+        glass: Glass | None = None,
+        shaper: str = "zv",
     ) -> None:
         if profile not in PROFILES:
             raise ValueError(f"unknown motion profile {profile!r}; expected one of {PROFILES}")
         if planar not in PLANAR_MODES:
             raise ValueError(f"unknown planar mode {planar!r}; expected one of {PLANAR_MODES}")
+        if shaper not in SHAPERS:
+            raise ValueError(f"unknown shaper {shaper!r}; expected one of {SHAPERS}")
+        self.glass = glass if glass is not None else Glass()
+        self.shaper = Shaper.design(shaper, self.glass.omega1, self.glass.damping)
+        self._shaped: ShapedRun | None = None
         self.emergency = emergency
         self.profile = profile
         self.planar = planar
@@ -240,7 +252,11 @@ class MotionEngine:
             kind = "move_to"
         seed = self.profile == "seed"
         if kind == "stop" and arg == "hard":
+            self._shaped = None
             return _HardRun()
+        if self.profile == "slosh" and not (kind == "stop" and arg == "emergency"):
+            return self._shaped_run(s, kind, arg)
+        self._shaped = None
         if kind == "stop" and arg == "emergency":
             start = s[:4] + (0.0, 0.0) if seed else s  # seed velocities are piecewise constant
             return _PlanRun(self._velocity_plan(start, (0.0, 0.0), self.emergency_limits), not seed)
@@ -259,6 +275,21 @@ class MotionEngine:
         if kind == "move_to":
             return _PlanRun(self._position_plan(s, target, self._limits), True)
         return _PlanRun(self._velocity_plan(s, target, self._limits), True)
+
+    def _shaped_run(self, s: tuple, kind: str, arg) -> ShapedRun:
+        """The ``slosh`` profile: the S-curve to the intent, from the reference's own state,
+        appended to the running shaped run (a new one when the state came from outside)."""
+        run = self._shaped
+        last = self._last
+        if run is None or last is None or s != (*last.position, *last.velocity, *last.acceleration):
+            run = self._shaped = ShapedRun(self.shaper, s)
+        ref = run.reference()
+        if kind == "move_to":
+            run.add(self._position_plan(ref, arg, self._limits))
+        else:
+            target = (0.0, 0.0) if kind == "stop" else arg
+            run.add(self._velocity_plan(ref, target, self._limits))
+        return run
 
     def _velocity_plan(self, s: tuple, v1: tuple[float, float], lim: Limits) -> list:
         v1 = self._cap(v1)

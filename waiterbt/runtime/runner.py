@@ -35,6 +35,7 @@ from waiterbt.drivers.base import Driver
 from waiterbt.drivers.simulated import SimulatedDriver, Truth, time_is_simulated
 from waiterbt.mission import Mission, build_tree
 from waiterbt.motion.engine import MotionEngine
+from waiterbt.motion.slosh import Glass
 from waiterbt.nodes.base import MotionLeaf
 from waiterbt.nodes.run_context import MissionContext
 from waiterbt.plugins import driver_class
@@ -165,6 +166,7 @@ class Run:
             profile=mission.profile,
             planar=mission.planar,
             seed_profile=mission.seed_profile,
+            glass=Glass.from_config(self.robot.glass),
         )
         # odometry (and so every node) works in the start frame: the robot starts at (0, 0)
         goals: tuple[tuple[float, float], ...] = ()
