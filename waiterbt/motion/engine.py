@@ -43,6 +43,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
+from waiterbt.motion.estop import SPARE, GlassObserver, stop_ladder
 from waiterbt.motion.limits import (
     EMERGENCY,
     Limits,
@@ -106,6 +107,9 @@ class MotionEngine:
         glass: the glass the ``slosh`` profile shapes its commands for (default: the
             default robot's glass, docs/motion.md#the-slosh-profile).
         shaper: the ``slosh`` profile's input shaper, one of ``zv``, ``zvd``, ``ei``.
+        lag_s: the base's motor lag (s): with the ``slosh`` profile the engine models what its
+            commands do to the glass and plans emergency stops from that state
+            (docs/motion.md#glass-aware-emergency-stops).
 
     Raises:
         ValueError: an unknown profile, planar mode or shaper.
@@ -120,6 +124,7 @@ class MotionEngine:
         seed_profile: SeedProfile = SeedProfile(),  # noqa: B008 (frozen, immutable)
         glass: Glass | None = None,
         shaper: str = "zv",
+        lag_s: float = 0.1,
     ) -> None:
         if profile not in PROFILES:
             raise ValueError(f"unknown motion profile {profile!r}; expected one of {PROFILES}")
@@ -130,6 +135,14 @@ class MotionEngine:
         self.glass = glass if glass is not None else Glass()
         self.shaper = Shaper.design(shaper, self.glass.omega1, self.glass.damping)
         self._shaped: ShapedRun | None = None
+        #: the glass as the commands leave it (``slosh`` profile only)
+        self.observer = GlassObserver(self.glass, lag_s) if profile == "slosh" else None
+        #: the last glass-aware emergency stop: (its limits, predicted peak m, distance m)
+        self.last_stop: tuple[Limits, float, float] | None = None
+        #: the longest an emergency stop may run (m), e.g. the guard's range less its
+        #: latency: glass-aware stops longer than this are not chosen (None: no limit)
+        self.stop_within_m: float | None = None
+        self._dt = 0.05
         self.emergency = emergency
         self.profile = profile
         self.planar = planar
@@ -237,9 +250,12 @@ class MotionEngine:
         (x, y), (vx, vy), (ax, ay) = state.position, state.velocity, state.acceleration
         s = (x, y, vx, vy, ax, ay)
         run = self._run
+        self._dt = dt
         if run is None or (run.replans and state != self._last):
             run = self._run = self._build(s)
         nx, ny, nvx, nvy, nax, nay, reached = run.step(s, dt)
+        if self.observer is not None:
+            self.observer.advance((nvx, nvy), dt)
         out = MotionState((nx, ny), (nvx, nvy), (nax, nay))
         self._last, self._reached = out, reached
         return Step(out, ((nax - ax) / dt, (nay - ay) / dt), reached)
@@ -257,6 +273,9 @@ class MotionEngine:
         if self.profile == "slosh" and not (kind == "stop" and arg == "emergency"):
             return self._shaped_run(s, kind, arg)
         self._shaped = None
+        if kind == "stop" and arg == "emergency" and self.observer is not None:
+            self._shaped = None
+            return self._glass_stop(s)
         if kind == "stop" and arg == "emergency":
             start = s[:4] + (0.0, 0.0) if seed else s  # seed velocities are piecewise constant
             return _PlanRun(self._velocity_plan(start, (0.0, 0.0), self.emergency_limits), not seed)
@@ -275,6 +294,37 @@ class MotionEngine:
         if kind == "move_to":
             return _PlanRun(self._position_plan(s, target, self._limits), True)
         return _PlanRun(self._velocity_plan(s, target, self._limits), True)
+
+    def _glass_stop(self, s: tuple) -> _PlanRun:
+        """The glass-aware emergency stop (docs/motion.md#glass-aware-emergency-stops): of the
+        ladder's stops within ``stop_within_m``, the shortest whose predicted peak rise stays
+        under ``SPARE`` times the freeboard; if none is, the one with the lowest peak; if no
+        stop is within the distance, the shortest."""
+        assert self.observer is not None
+        dt, glass = self._dt, self.glass
+        settle = glass.period_s + 3.0 * self.observer.lag_s
+        tried = []
+        for lim in stop_ladder(self._limits.speed, glass):
+            pieces = self._velocity_plan(s, (0.0, 0.0), lim)
+            end = sum(p.duration for p in pieces[:-1])
+            probe = _PlanRun(pieces, False)
+            commands, last = [], s
+            for _ in range(max(1, math.ceil(end / dt - 1e-9))):
+                last = probe.step(last, dt)[:6]
+                commands.append((last[2], last[3]))
+            peak = self.observer.predict_peak(commands, dt, settle)
+            tried.append((lim, peak, math.hypot(last[0] - s[0], last[1] - s[1]), pieces))
+        room = self.stop_within_m
+        within = [t for t in tried if room is None or t[2] <= room]
+        safe = [t for t in within if t[1] < SPARE * glass.freeboard_m]
+        if safe:
+            best = min(safe, key=lambda t: t[2])
+        elif within:
+            best = min(within, key=lambda t: t[1])
+        else:
+            best = min(tried, key=lambda t: t[2])
+        self.last_stop = best[:3]
+        return _PlanRun(best[3], True)
 
     def _shaped_run(self, s: tuple, kind: str, arg) -> ShapedRun:
         """The ``slosh`` profile: the S-curve to the intent, from the reference's own state,

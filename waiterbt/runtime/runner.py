@@ -167,6 +167,7 @@ class Run:
             planar=mission.planar,
             seed_profile=mission.seed_profile,
             glass=Glass.from_config(self.robot.glass),
+            lag_s=self.robot.wheels.motor_lag_s,
         )
         # odometry (and so every node) works in the start frame: the robot starts at (0, 0)
         goals: tuple[tuple[float, float], ...] = ()

@@ -1,0 +1,85 @@
+"""Glass-aware emergency stops of the ``slosh`` profile (docs/motion.md).
+
+The worst case: cruising at the top speed (the diagonal wheel cap, 0.4879 m/s) with the liquid
+already ringing at half the freeboard (the most the ``slosh`` profile's margin lets a motion
+leave), at every phase of its sloshing.
+"""
+
+from __future__ import annotations
+
+import math
+
+from waiterbt.motion.engine import MotionEngine, MotionState
+from waiterbt.motion.limits import EMERGENCY, Limits
+from waiterbt.motion.slosh import Glass
+from waiterbt.robot.profile import DEFAULT
+from waiterbt.sim.base import OmniBase
+
+DT = 0.05
+GLASS = Glass()
+TOP = 0.4879
+LIMITS = Limits(TOP, 1.52, 512.0)  # missions/rhombus_slosh.yaml
+PHASES = [2.0 * math.pi * k / 24 for k in range(24)]
+
+
+def estop(profile: str, phase: float, amplitude_m: float, within: float | None = None):
+    """(peak rise / freeboard, true stopping distance m, engine) of an e-stop from cruise."""
+    engine = MotionEngine(LIMITS, EMERGENCY, profile=profile, glass=GLASS)
+    engine.stop_within_m = within
+    base = OmniBase(DEFAULT.wheels, DEFAULT.wheels.motor_lag_s, GLASS)
+    base.command(TOP, 0.0)
+    base.x[1, 0] = TOP
+    eta = amplitude_m * math.cos(phase)
+    eta_dot = -amplitude_m * GLASS.omega1 * math.sin(phase)
+    base.x[2, 0], base.x[3, 0] = eta, eta_dot
+    if engine.observer is not None:  # the engine's model of the glass knows it too
+        engine.observer.x[:, 0] = (TOP, eta, eta_dot)
+    state = MotionState(velocity=(TOP, 0.0))
+    engine.velocity(TOP, 0.0)
+    state = engine.step(state, DT).state
+    base.command(*state.velocity)
+    base.advance(DT)
+    x0 = base.position[0]
+    engine.stop("emergency")
+    peak = 0.0
+    for _ in range(400):
+        out = engine.step(state, DT)
+        state = out.state
+        base.command(*state.velocity)
+        peak = max(peak, base.advance(DT))
+        if out.reached:
+            break
+    for _ in range(round(3.0 / DT)):
+        peak = max(peak, base.advance(DT))
+    return peak / GLASS.freeboard_m, base.position[0] - x0, engine
+
+
+def test_an_emergency_stop_from_the_top_speed_never_spills_at_any_slosh_phase():
+    runs = [estop("slosh", phase, 0.5 * GLASS.freeboard_m) for phase in PHASES]
+    worst = max(r[0] for r in runs)
+    assert worst < 0.9  # measured 0.813 (the stop is chosen for a predicted 0.8)
+    assert max(r[1] for r in runs) < 0.21  # measured 0.110-0.203 m, by phase
+
+
+def test_the_fixed_emergency_stop_spills_where_the_glass_aware_one_does_not():
+    # the same mission's fixed rule (the harder of the emergency and mission limits:
+    # 1.52 m/s², 512 m/s³) from the same states: measured 1.127 of the freeboard at worst
+    worst = max(estop("optimal", phase, 0.5 * GLASS.freeboard_m)[0] for phase in PHASES)
+    assert worst > 1.0
+
+
+def test_a_stop_with_a_still_glass_is_short():
+    ratio, distance, engine = estop("slosh", 0.0, 0.0)
+    assert ratio < 0.8
+    assert distance < 0.14  # measured 0.130 m (0.093 m commanded; the 0.1 s lag overruns)
+    assert engine.last_stop is not None and engine.last_stop[0].accel >= 1.6  # measured 2.0
+
+
+def test_a_stop_within_a_distance_is_kept_within_it_when_one_is_safe():
+    _, free_distance, free = estop("slosh", PHASES[20], 0.5 * GLASS.freeboard_m)
+    assert free.last_stop is not None
+    limit = 0.8 * free.last_stop[2]
+    ratio, _, bound = estop("slosh", PHASES[20], 0.5 * GLASS.freeboard_m, within=limit)
+    assert bound.last_stop is not None
+    assert bound.last_stop[2] <= limit  # within the room, even if it is harder on the glass
+    assert bound.last_stop[1] >= free.last_stop[1]
