@@ -19,9 +19,14 @@ Families:
   whole number of slosh periods).
 
 Part A compares them at the same limits; part B searches, per family, the limits with the
-shortest route time that keep the peak slosh under half the freeboard.
+shortest route time that keep the peak slosh under half the freeboard. Part C is the rhombus
+at the spill limit: the top speed of the diagonals (the wheel cap), today's S-curve against the
+``slosh`` profile (its ZV, ZVD and EI shapers) at 20 and 100 Hz, each at the fastest accel
+and jerk of a grid under half the freeboard, side by side with the minimum-time bound of the
+plant (``bench/min_time_bound.py``, the ``bound`` extra), and the peak with the glass 20 %
+off its model.
 
-    PYTHONPATH=. python bench/motion_quality.py [--quick] [--out FILE.md]
+    PYTHONPATH=. python bench/motion_quality.py [--quick] [--only-c] [--out FILE.md]
 """
 
 from __future__ import annotations
@@ -222,13 +227,81 @@ def part_b(n: int, margin: float = 0.5) -> list[str]:
     return lines
 
 
+# --- part C: the rhombus at the spill limit, against the bound ------------------------------
+
+
+def part_c(quick: bool, margin: float = 0.5) -> list[str]:
+    from dataclasses import replace
+
+    import min_time_bound as mtb
+
+    glass = Glass.from_config(DEFAULT.glass)
+    cap = mtb.wheel_cap(ROUTES["rhombus"][0])
+    leg = math.hypot(*ROUTES["rhombus"][0])
+    bound = 4 * mtb.bound(leg, cap, margin * glass.freeboard_m, glass, 200 if quick else 400)
+    accels = [0.4, 0.8, 1.2, 1.4, 1.52, 1.7, 2.0]
+    jerks = [4.0, 16.0, 64.0, 512.0]
+    if not quick:
+        accels = [0.4, 0.6, 0.8, 1.0, 1.2, 1.3, 1.4, 1.44, 1.48, 1.52, 1.56, 1.6, 1.7, 1.8, 2.0]
+        jerks = [4.0, 16.0, 32.0, 64.0, 256.0, 512.0, 1000.0]
+    lines = [
+        "",
+        f"**rhombus at the spill limit**: speed {cap:.4f} m/s (the diagonal wheel cap), peak "
+        f"< {margin:g} x freeboard; minimum-time bound of the plant {bound:.3f} s "
+        "(bench/min_time_bound.py)",
+        "",
+        "| profile | tick | accel / jerk | rhombus s | / bound | peak / freeboard | R -20 % | "
+        "R +20 % | fill -20 % | fill +20 % |",
+        "|---|---|---|---|---|---|---|---|---|---|",
+    ]
+    off = [
+        replace(glass, radius_m=glass.radius_m * 0.8),
+        replace(glass, radius_m=glass.radius_m * 1.2),
+        replace(glass, fill_m=glass.fill_m * 0.8),
+        replace(glass, fill_m=glass.fill_m * 1.2),
+    ]
+    for name, profile, shaper in (
+        ("S-curve (optimal)", "optimal", "zv"),
+        ("slosh ZV", "slosh", "zv"),
+        ("slosh ZVD", "slosh", "zvd"),
+        ("slosh EI", "slosh", "ei"),
+    ):
+        for hz in (20.0, 100.0) if shaper == "zv" else (20.0,):  # ZVD, EI: 20 Hz only
+            dt = 1.0 / hz
+
+            def make(lim: Limits, profile=profile, shaper=shaper) -> MotionEngine:
+                return MotionEngine(lim, profile=profile, glass=glass, shaper=shaper)
+
+            best = None
+            for a in accels:
+                for j in jerks:
+                    lim = Limits(cap, a, j)
+                    t, ratio, _ = mtb.drive(ROUTES["rhombus"], make(lim), glass, dt)
+                    if ratio < margin and (best is None or (t, ratio) < best[:2]):
+                        best = (round(t, 9), ratio, lim)
+            if best is None:
+                lines.append(f"| {name} | {hz:g} Hz | none | - | - | - | - | - | - | - |")
+                continue
+            t, ratio, lim = best
+            rows = [mtb.drive(ROUTES["rhombus"], make(lim), real, dt)[1] for real in off]
+            lines.append(
+                f"| {name} | {hz:g} Hz | {lim.accel:.3f} / {lim.jerk:.3g} | {t:.2f} "
+                f"| {t / bound:.3f} | {ratio:.3f} | " + " | ".join(f"{r:.3f}" for r in rows) + " |"
+            )
+    return lines
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="coarse grids (a smoke run)")
     parser.add_argument("--out", type=Path, help="also write the tables to this file")
+    parser.add_argument("--only-c", action="store_true", help="only part C (the spill limit)")
     args = parser.parse_args(argv)
     start = time.perf_counter()
-    lines = [machine_line(), *part_a(), *part_b(4 if args.quick else 14)]
+    lines = [machine_line()]
+    if not args.only_c:
+        lines += [*part_a(), *part_b(4 if args.quick else 14)]
+    lines += part_c(args.quick)
     lines.append("")
     lines.append(f"({time.perf_counter() - start:.0f} s wall)")
     text = "\n".join(lines) + "\n"

@@ -275,3 +275,27 @@ def test_tune_shows_its_progress_on_a_terminal_and_nothing_off_one(tmp_path):
     assert "tune:" not in out
     piped = run_cli(str(src), "--margin", "0.4")
     assert piped.returncode == 0 and piped.stderr == ""  # a log or a pipe gets the result only
+
+
+SLOSH = """\
+mission: shaped
+tick_hz: 100
+limits: {speed: 0.4879, accel: 0.3, jerk: 1.0, profile: slosh}
+tree:
+  sequence:
+    - move: {by: [1.03, 1.03]}
+"""
+
+
+def test_tune_searches_the_slosh_profile_on_its_own_wider_grid(tmp_path):
+    accels, jerks = grids(9, "slosh")
+    assert max(accels) == pytest.approx(4.0) and max(jerks) == pytest.approx(1000.0)
+    mission = load_mission(write(tmp_path, SLOSH))
+    assert mission.profile == "slosh"
+    result = tune(mission, margin=0.5, accels=[0.8, 1.52, 3.0], jerks=[64.0, 512.0])
+    assert len(result.trials) == 6  # no slosh-tuned jerk: the shaper makes it moot
+    assert result.best is not None
+    # the shaped leg runs brisk: 1.52 m/s², 512 m/s³ is the fastest under half the freeboard
+    assert (result.best.limits.accel, result.best.limits.jerk) == (1.52, 512.0)
+    assert result.best.slosh_peak_ratio < 0.5
+    assert result.best.time_s < result.start.time_s - 1.5  # measured 3.46 s against 5.07 s

@@ -102,7 +102,7 @@ def run(args: argparse.Namespace) -> int:
             raise UsageError(f"{target} exists; choose another --write file or use --in-place")
     mission = load_mission(source)
     glass = mission_glass(mission, **parse_glass(args.glass or ""))
-    accels, jerks = grids(args.steps)
+    accels, jerks = grids(args.steps, mission.profile)
     # a tune takes seconds to minutes: on a terminal, a line says how far it has come
     progress = RunsProgress("tune", "within the margin", every_s=None)
     result = tune(

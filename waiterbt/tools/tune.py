@@ -8,7 +8,8 @@ is over ``accel`` (m/s²) and ``jerk`` (m/s³) on geometric grids, plus the slos
 shortest route time (missions that end) or the longest distance covered in ``roam_s`` seconds
 (open-ended missions, such as cocktail), among those whose peak slosh stays below ``margin``
 times the freeboard and whose run does not fail, spill or collide; among equally fast ones
-(route times come in whole ticks) the one with the lowest peak slosh.
+(route times come in whole ticks) the one with the lowest peak slosh. A mission with
+``limits: {profile: slosh}`` is searched as it runs, shaped, on wider grids (:func:`grids`).
 
 :func:`write_limits` puts the result into the mission file's text, editing only the ``accel``
 and ``jerk`` values of its ``limits:`` (inserting them, or the ``limits:`` line, if absent), so
@@ -134,9 +135,13 @@ def geometric(lo: float, hi: float, n: int) -> list[float]:
     return [lo * r**i for i in range(n)]
 
 
-def grids(steps: int = 9) -> tuple[list[float], list[float]]:
+def grids(steps: int = 9, profile: str = "optimal") -> tuple[list[float], list[float]]:
     """The accelerations (0.05-2 m/s²) and jerks (0.05-10 m/s³) tried, ``steps`` geometric
-    values each (9 by default; ``waiterbt tune --steps``)."""
+    values each (9 by default; ``waiterbt tune --steps``). The ``slosh`` profile (its shaper
+    cancels the residual, so it goes much brisker: docs/motion.md#the-slosh-profile) tries
+    0.2-4 m/s² and 2-1000 m/s³."""
+    if profile == "slosh":
+        return geometric(0.2, 4.0, steps), geometric(2.0, 1000.0, steps)
     return geometric(0.05, 2.0, steps), geometric(0.05, 10.0, steps)
 
 
@@ -153,20 +158,23 @@ def tune(
     """Search the accel and jerk giving the fastest run with peak slosh < ``margin`` x freeboard.
 
     Default grids: accel 0.05-2 m/s² (9 values), jerk 0.05-10 m/s³ (9 values), each
-    acceleration also with its slosh-tuned jerk: 90 runs. A mission with a ``duration`` runs
-    for ``min(duration, roam_s)`` and is compared by distance per second; one without runs to
+    acceleration also with its slosh-tuned jerk: 90 runs (``limits: {profile: slosh}``: the
+    wider grids of :func:`grids`, and no slosh-tuned jerk, which the shaper makes moot). A
+    mission with a ``duration`` runs for ``min(duration, roam_s)`` and is compared by
+    distance per second; one without runs to
     its end (at most :data:`ROUTE_SLACK` times its time at the starting limits, and 600 s).
     ``progress(done, planned, kept, elapsed_s)`` is called after each run (``kept``: the runs
     so far within the margin).
     """
     glass = glass or mission_glass(mission)
-    default_accels, default_jerks = grids()
+    shaped = mission.profile == "slosh"
+    default_accels, default_jerks = grids(profile=mission.profile)
     accels = accels or default_accels
     jerks = jerks or default_jerks
     ends = mission.duration_s is None
     duration = None if mission.duration_s is None else min(mission.duration_s, roam_s)
     began = time.monotonic()
-    planned = 1 + len(accels) * (len(jerks) + 1)
+    planned = 1 + len(accels) * (len(jerks) + (0 if shaped else 1))
     kept = 0
 
     def done(t: Trial, n: int) -> None:
@@ -184,7 +192,9 @@ def tune(
     speed = mission.limits.speed
     trials = []
     for a in accels:
-        candidates = [(j, False) for j in jerks] + [(slosh_jerk(a, speed, glass), True)]
+        candidates = [(j, False) for j in jerks]
+        if not shaped:
+            candidates.append((slosh_jerk(a, speed, glass), True))
         for j, tuned in candidates:
             limits = Limits(speed, a, j)
             trials.append(trial(mission, limits, glass, duration, seed, tuned))
