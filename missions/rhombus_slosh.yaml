@@ -7,13 +7,14 @@
 mission: rhombus_slosh
 description: four diagonal legs back to the start, slosh-shaped S-curves at the spill margin
 tick_hz: 100
-limits: {speed: 0.4879, accel: 1.52, jerk: 512, profile: slosh}
+limits: {speed: 0.4879, accel: 1.52, jerk: 512, profile: slosh, emergency: {accel: 1.52, jerk: 512}}
 world: open
 tree:
   selector:
-    # an obstacle closer than 20 cm ahead stops the robot (from the glass's state: the
-    # slosh profile's emergency stop); the leg goes on once clear for 1 s
-    - estop_guard: {range: 0.2, mode: resume, clear_for: 1.0}
+    # an obstacle closer than 30 cm ahead stops the robot (from the glass's state: the
+    # slosh profile's emergency stop, 0.10-0.20 m from the top speed at any phase of the
+    # sloshing, docs/motion.md#glass-aware-emergency-stops); the leg goes on once clear for 1 s
+    - estop_guard: {range: 0.3, mode: resume, clear_for: 1.0}
     - sequence:
         - move: {by: [1.03, 1.03]}
         - move: {by: [1.03, -1.03]}

@@ -336,7 +336,8 @@ def mission_element(mission: Mission, base: Path) -> ET.Element:
     attrs["tick_hz"] = btcpp.number(mission.tick_hz)
     if mission.duration_s is not None:
         attrs["duration"] = btcpp.number(mission.duration_s)
-    attrs["profile"] = mission.profile
+    # limits: {profile: slosh} is the optimal profile, shaped: written back as it was read
+    attrs["profile"] = "optimal" if mission.profile == "slosh" else mission.profile
     attrs["planar"] = mission.planar
     attrs["seed"] = str(mission.seed)
     files = (
@@ -353,6 +354,8 @@ def mission_element(mission: Mission, base: Path) -> ET.Element:
     attrs["limits.speed"] = btcpp.number(limits.speed)
     attrs["limits.accel"] = btcpp.number(limits.accel)
     attrs["limits.jerk"] = btcpp.number(limits.jerk)
+    if mission.profile == "slosh":
+        attrs["limits.profile"] = "slosh"
     attrs["limits.emergency.accel"] = btcpp.number(emergency.accel)
     attrs["limits.emergency.jerk"] = btcpp.number(emergency.jerk)
     if mission.profile == "seed":

@@ -549,6 +549,8 @@ class Importer:
         for key in ("speed", "accel", "jerk"):
             if element.get(f"limits.{key}") is not None:
                 limits[key] = self._number(element, f"limits.{key}")
+        if element.get("limits.profile") is not None:  # s-curve | slosh, checked by the loader
+            limits["profile"] = element.get("limits.profile")
         emergency = {
             key: self._number(element, f"limits.emergency.{key}")
             for key in ("accel", "jerk")
