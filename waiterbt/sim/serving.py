@@ -18,9 +18,14 @@ front is offered a drink while the tray has one, and takes it with the probabili
 offers nothing and is no offer (``empty_tray_serves``). A **wait** is the time a guest spends
 in the room without an offer: from its arrival (the start of the run for a guest there from
 the start) or its last offer to its next offer, its departure or the end of the run;
-``longest_wait_s`` is the longest of them all. Only guests present can be in reach (the
-simulator parks the absent far away, :mod:`waiterbt.sim.guests`); :meth:`Serving.arrive` and
-:meth:`Serving.leave` open and close their waits.
+``longest_wait_s`` is the longest of them all (kept, but no target: it saturates at the run's
+length as soon as one guest is never offered a drink). The **wait to a first offer** runs
+from a guest's (first) arrival to its first offer; a guest never offered is *censored* at
+its departure or at the end of the run, and the waits of all guests make a Kaplan–Meier
+curve (:mod:`waiterbt.core.survival`): its median and 90th percentile (None: the curve
+never gets there, "over T s") and the share offered within 5 minutes. Only guests present
+can be in reach (the simulator parks the absent far away, :mod:`waiterbt.sim.guests`);
+:meth:`Serving.arrive` and :meth:`Serving.leave` open and close their waits.
 
 The tray (``tray: {glasses: N}`` in the robot profile) holds ``N`` places; a drink taken
 empties one, a restock at the bar fills them all. Each glass's peak slosh is followed from
@@ -36,6 +41,7 @@ from typing import Any
 
 import numpy as np
 
+from waiterbt.core.survival import Survival, kaplan_meier
 from waiterbt.world.events import DrinkTaken, EmptyTrayServe, Offer, WastedDock, WorldEvent
 
 #: a guest is within reach when its rim is at most this far from the robot's rim (m)
@@ -44,6 +50,8 @@ REACH_M = 0.9
 FRONT_DEG = 60.0
 #: a restock counts when the robot's rim is at most this far from the bar's outline (m)
 BAR_REACH_M = 0.5
+#: the share of guests offered a drink within this long of their arrival is a summary field (s)
+WITHIN_S = 300.0
 
 
 class Serving:
@@ -83,6 +91,12 @@ class Serving:
             self._last_offer = [0.0 if here else None for here in present]
         #: the guests who have been in the room at some time
         self.came = {g for g, last in enumerate(self._last_offer) if last is not None}
+        #: when each guest first came in (s); the wait to a first offer starts there
+        self.arrived_at: dict[int, float] = {g: 0.0 for g in self.came}
+        #: when each guest was first offered a drink (s)
+        self.first_offer_at: dict[int, float] = {}
+        #: when each guest never offered a drink first left (s): its wait is censored there
+        self.left_unoffered_at: dict[int, float] = {}
         self._longest_closed = 0.0
         #: the peak slosh ratio of each glass on the tray (loaded places only)
         self._carried: list[float] = [0.0] * (glasses or 0)
@@ -133,6 +147,8 @@ class Serving:
                 raise ValueError(f"guest {g} was offered a drink while not in the room")
             self._longest_closed = max(self._longest_closed, t_s - last)
             self._last_offer[g] = t_s
+            if g not in self.first_offer_at and g not in self.left_unoffered_at:
+                self.first_offer_at[g] = t_s
             self.offered.add(g)
             self.offers_to[g] += 1
             if self.rng.random() < self.thirst[g]:
@@ -147,12 +163,15 @@ class Serving:
         """Guest ``g`` came into the room at ``t_s``: its wait begins."""
         self._last_offer[g] = t_s
         self.came.add(g)
+        self.arrived_at.setdefault(g, t_s)
 
     def leave(self, g: int, t_s: float) -> None:
         """Guest ``g`` left at ``t_s``: its wait ends there, offered or not."""
         last = self._last_offer[g]
         if last is not None:
             self._longest_closed = max(self._longest_closed, t_s - last)
+            if g not in self.first_offer_at:
+                self.left_unoffered_at.setdefault(g, t_s)
         self._last_offer[g] = None
 
     def restock(self) -> int:
@@ -181,6 +200,30 @@ class Serving:
             open_waits = [t_s - last for last in self._last_offer]  # type: ignore[operator]
         return max([self._longest_closed, *open_waits])
 
+    def first_offer_waits(self, t_s: float) -> tuple[list[float], list[bool]]:
+        """Each guest's wait to a first offer up to ``t_s``, and whether the offer came.
+
+        Guests in order of their index, those who came in only. A guest offered a drink
+        waited from its first arrival to its first offer (observed); one never offered is
+        censored at its first departure, or at ``t_s`` if still in the room. A guest who left
+        unoffered and came back stays censored at that departure: its first visit counts.
+        """
+        waits: list[float] = []
+        seen: list[bool] = []
+        for g in sorted(self.came):
+            start = self.arrived_at[g]
+            if g in self.first_offer_at:
+                waits.append(self.first_offer_at[g] - start)
+                seen.append(True)
+            else:
+                waits.append(self.left_unoffered_at.get(g, t_s) - start)
+                seen.append(False)
+        return waits, seen
+
+    def first_offer_survival(self, t_s: float) -> Survival:
+        """The Kaplan–Meier curve of the waits to a first offer, up to ``t_s``."""
+        return kaplan_meier(*self.first_offer_waits(t_s))
+
     def metrics(self, t_s: float) -> dict[str, Any]:
         """The summary fields at simulated time ``t_s`` (``docs/serving.md``)."""
         hours = t_s / 3600.0
@@ -197,6 +240,7 @@ class Serving:
             "drinks_served": self.drinks,
             "wasted_docks": self.wasted,
             "longest_wait_s": round(self.longest_wait_s(t_s), 6),
+            **wait_fields(*self.first_offer_waits(t_s)),
             "offers_per_hour": per_hour(self.offers),
             "guests_offered_per_hour": per_hour(len(self.offered)),
             "drinks_per_hour": per_hour(self.drinks),
@@ -209,3 +253,25 @@ class Serving:
             out["glass_slosh_peak_ratio"] = round(max(peaks), 6) if peaks else None
             out["delivered_slosh_peak_ratios"] = [round(p, 6) for p in self.delivered_peaks]
         return out
+
+
+def wait_fields(waits: Sequence[float], seen: Sequence[bool]) -> dict[str, Any]:
+    """The summary fields of the waits to a first offer (``docs/serving.md``).
+
+    ``wait_first_offer_p50_s`` and ``wait_first_offer_p90_s`` are None when the curve never
+    gets there ("over T s", T the run's length); ``offered_within_5min`` is ``1 - S(300 s)``
+    (None with no guest); the per-guest waits and flags let a sweep pool every guest.
+    """
+    km = kaplan_meier(waits, seen)
+
+    def q(p: float) -> float | None:
+        value = km.quantile(p)
+        return None if value is None else round(value, 6)
+
+    return {
+        "wait_first_offer_p50_s": q(0.5),
+        "wait_first_offer_p90_s": q(0.9),
+        "offered_within_5min": round(km.share_by(WITHIN_S), 6) if km.n else None,
+        "first_offer_waits_s": [round(w, 6) for w in waits],
+        "first_offer_observed": [bool(x) for x in seen],
+    }
