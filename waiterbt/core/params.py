@@ -59,6 +59,8 @@ UNITS: dict[str, tuple[str, float]] = {
     "m/s^2": ("acceleration", 1.0),
     "m/s^3": ("jerk", 1.0),
     "Hz": ("frequency", 1.0),
+    "/min": ("frequency", 1 / 60.0),  # rates of events: orders per minute, per hour
+    "/h": ("frequency", 1 / 3600.0),
     "deg": ("angle", math.pi / 180.0),
     "rad": ("angle", 1.0),
     "rpm": ("angular speed", 2 * math.pi / 60.0),

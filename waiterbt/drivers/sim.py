@@ -48,9 +48,12 @@ from waiterbt.robot.perception import Observation
 from waiterbt.robot.profile import RobotProfile
 from waiterbt.sim.base import OmniBase
 from waiterbt.sim.guests import Crowd
+from waiterbt.sim.orders import TABLE_REACH_M, TableService
 from waiterbt.sim.serving import BAR_REACH_M, Serving
 from waiterbt.world.events import (
     Collision,
+    HandOver,
+    Load,
     Request,
     Restock,
     Restocked,
@@ -61,6 +64,7 @@ from waiterbt.world.events import (
 )
 from waiterbt.world.geometry import ClearanceField, build_scene
 from waiterbt.world.model import EMPTY, World, check_start
+from waiterbt.world.orders import check_orders_fit, table_names
 from waiterbt.world.raycast import IRArray, disc_gap, sweep_disc
 
 _BLOCK = 512  # random numbers are drawn this many IR frames at a time
@@ -135,6 +139,10 @@ class SimDriver(SimulatedDriver):
         )
         self._tray = robot.tray.glasses is not None
         self._heading: tuple[float, float] | None = None  # last direction of travel
+        #: table service (the world's orders; their draws have their own streams)
+        self.tables: TableService | None = None
+        if world.orders:
+            self.tables = TableService(world.orders, table_names(world.solids()), int(seed))
 
     @classmethod
     def open(cls, robot: RobotProfile, world: World | None, seed: int) -> SimDriver:
@@ -146,6 +154,7 @@ class SimDriver(SimulatedDriver):
         world = EMPTY if world is None else world
         diags = Diagnostics()
         check_start(world, robot.radius_m, diags)
+        check_orders_fit(world.orders, robot.tray.glasses, diags)
         diags.raise_if_errors()
         return cls(robot, world, int(seed))
 
@@ -207,12 +216,24 @@ class SimDriver(SimulatedDriver):
                     self._events.append(Restocked(self.serving.restock()))
                 else:
                     self._events.append(RestockRefused())
+            elif self.tables is not None:
+                self._table_service(request)
 
-    def _at_bar(self) -> bool:
-        """Is the robot's rim within :data:`BAR_REACH_M` of an object named ``bar``?"""
+    def _table_service(self, request: Request) -> None:
+        """Loads at the bar and hand-overs at the tables (waiterbt/sim/orders.py)."""
+        tables = self.tables
+        assert tables is not None
+        if isinstance(request, Load):
+            self._events.append(tables.load(self.serving, request.glasses, self._at_bar()))
+        elif isinstance(request, HandOver):
+            at = self._at_bar(request.table, TABLE_REACH_M)
+            self._events.append(tables.hand_over(self.serving, request, self.t, at))
+
+    def _at_bar(self, name: str = "bar", reach_m: float = BAR_REACH_M) -> bool:
+        """Is the robot's rim within ``reach_m`` of an object named ``name``?"""
         p = self.base.position
-        reach = self.robot.radius_m + BAR_REACH_M
-        return any(o.name == "bar" and o.contains(p, reach) for o in self.world.solids())
+        reach = self.robot.radius_m + reach_m
+        return any(o.name == name and o.contains(p, reach) for o in self.world.solids())
 
     def advance(self, dt_s: float) -> None:
         """Let ``dt_s`` simulated seconds pass: robot, liquid, collisions, guests."""
@@ -336,8 +357,15 @@ class SimDriver(SimulatedDriver):
             collisions=self.collisions,
             distance_m=self.distance_m,
             events=list(self._events),
-            metrics=Measured(partial(self.serving.metrics, self.t)),
+            metrics=Measured(partial(self._metrics, self.t)),
         )
+
+    def _metrics(self, t_s: float) -> dict:
+        """The serving figures, and table service's when the world has orders."""
+        out = self.serving.metrics(t_s)
+        if self.tables is not None:
+            out.update(self.tables.metrics(t_s))
+        return out
 
     def guests(self) -> Guests:
         """Every guest as a row (x, y, radius), in the start frame; a guest not in the room

@@ -27,6 +27,7 @@ from waiterbt.mission.model import Mission
 from waiterbt.plugins import default_registry
 from waiterbt.robot.profile import DEFAULT, RobotProfile, load_robot
 from waiterbt.world.model import check_start, load_world
+from waiterbt.world.orders import check_orders_fit
 from waiterbt.world.randomise import sample_world
 
 KINDS = ("mission", "world", "robot", "library")
@@ -115,6 +116,7 @@ def check_world(path: str | Path, robot: RobotProfile, seed: int) -> None:
     world = sample_world(load_world(path), seed)
     diags = Diagnostics()
     check_start(world, robot.radius_m, diags)
+    check_orders_fit(world.orders, robot.tray.glasses, diags)
     diags.raise_if_errors()
 
 

@@ -14,6 +14,7 @@ from waiterbt.nodes.navigate import Navigate
 from waiterbt.nodes.random_direction import RandomDirection
 from waiterbt.nodes.seek_guest import SeekGuest
 from waiterbt.nodes.serve import Serve
+from waiterbt.nodes.tables import Deliver, Load, NextOrders
 from waiterbt.nodes.tray import Restock, TrayEmpty
 from waiterbt.nodes.wait import Wait
 
@@ -33,6 +34,9 @@ LEAVES: tuple[type, ...] = (
     Restock,
     SeekGuest,
     GuestAhead,
+    NextOrders,
+    Load,
+    Deliver,
 )
 
 __all__ = ["LEAVES"]

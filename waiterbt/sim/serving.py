@@ -184,6 +184,27 @@ class Serving:
         self.restocks += 1
         return added
 
+    # --- table service (waiterbt/sim/orders.py) --------------------------------------------------
+    def load(self, glasses: int) -> int:
+        """Put up to ``glasses`` glasses on the tray's empty places; returns the glasses added."""
+        if self.capacity is None or self.glasses is None:
+            return 0
+        added = max(min(glasses, self.capacity - self.glasses), 0)
+        self.glasses += added
+        self._carried += [0.0] * added
+        return added
+
+    def hand_over(self, glasses: int) -> list[float]:
+        """``glasses`` glasses leave the tray at a table, oldest loaded first; returns the peak
+        slosh ratio of each (they join ``delivered_slosh_peak_ratios``)."""
+        if self.glasses is None:
+            return []
+        taken = self._carried[:glasses]
+        del self._carried[:glasses]
+        self.glasses -= len(taken)
+        self.delivered_peaks += taken
+        return taken
+
     def slosh(self, ratio: float) -> None:
         """The liquid's rise over the freeboard now: every glass on the tray felt it."""
         carried = self._carried

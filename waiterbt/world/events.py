@@ -36,8 +36,34 @@ class Restock:
         return "restock"
 
 
+@dataclass(frozen=True)
+class Load:
+    """Table service: the bar staff should put ``glasses`` filled glasses on the tray (done
+    when the robot is at the bar, ``docs/serving.md#table-service``)."""
+
+    glasses: int
+
+    def __str__(self) -> str:
+        return f"load {self.glasses}"
+
+
+@dataclass(frozen=True)
+class HandOver:
+    """Table service: the robot hands ``table`` the drinks of ``orders`` (order ids) from its
+    tray; ``margin`` is the share of the freeboard the robot kept the slosh within (its
+    ``slosh_margin``), against which each delivered glass is judged."""
+
+    table: str
+    orders: tuple[str, ...]
+    drinks: int
+    margin: float
+
+    def __str__(self) -> str:
+        return f"hand over {self.drinks} to {self.table}"
+
+
 #: what the tree asks of a simulated world
-Request = Serve | Restock
+Request = Serve | Restock | Load | HandOver
 
 
 @dataclass(frozen=True)
@@ -108,6 +134,38 @@ class RestockRefused:
         return "restock refused: not at the bar"
 
 
+@dataclass(frozen=True)
+class Loaded:
+    """Table service: ``glasses`` glasses were put on the tray at the bar."""
+
+    glasses: int
+
+    def __str__(self) -> str:
+        return f"loaded {self.glasses}"
+
+
+@dataclass(frozen=True)
+class Delivered:
+    """Table service: ``table`` took ``drinks`` drinks of ``orders`` orders."""
+
+    table: str
+    orders: int
+    drinks: int
+
+    def __str__(self) -> str:
+        return f"delivered {self.drinks} to {self.table}"
+
+
+@dataclass(frozen=True)
+class Refused:
+    """Table service: a load or a hand-over that could not be done, and why."""
+
+    why: str
+
+    def __str__(self) -> str:
+        return f"refused: {self.why}"
+
+
 #: what a simulated world reports in its ground truth's ``events``
 WorldEvent = (
     Collision
@@ -118,6 +176,9 @@ WorldEvent = (
     | EmptyTrayServe
     | Restocked
     | RestockRefused
+    | Loaded
+    | Delivered
+    | Refused
 )
 #: the world events that end a run at once -> their status (``docs/outcomes.md``)
 INCIDENTS = (Collision, Spill)

@@ -30,6 +30,7 @@ from waiterbt.core.errors import Diagnostics, Mark
 from waiterbt.core.params import Param, Reader, did_you_mean
 from waiterbt.core.yamlio import MarkedList, MarkedMap, load_checked
 from waiterbt.world.crowd import CROWD, CrowdSpec, parse_crowd
+from waiterbt.world.orders import OrderSource, parse_orders
 from waiterbt.world.shapes import (
     Box,
     Polygon,
@@ -96,6 +97,8 @@ class World:
     crowds: tuple[CrowdSpec, ...] = ()
     #: (kind, guests) of a generated room (``generate:``): each seed draws its own room
     generator: tuple[str, str] | None = None
+    #: table service: fixed orders and random streams (``waiterbt/world/orders.py``)
+    orders: tuple[OrderSource, ...] = ()
 
     @property
     def randomised(self) -> bool:
@@ -201,6 +204,7 @@ _TOP = [
     Param("goals", "list", "m", (), "goal points [[x, y], ...]"),
     Param("objects", "list", None, ()),
     Param("guests", "list", None, ()),
+    Param("orders", "list", None, (), "table service: orders and streams (docs/serving.md)"),
 ]
 #: the largest room side and the farthest the start or an object may be from the origin (m):
 #: the simulator rasterises the room on a 2 cm grid (world/geometry.py), 100 m is 200 MB
@@ -266,6 +270,8 @@ def parse_world(doc: Any, name: str, diags: Diagnostics) -> World | None:
     goals = _points(reader, doc.get("goals"), doc.value_mark("goals"), "'goals'", 0)
     built_objects = [_object(reader, *o) for o in objects if o is not None]
     built_guests = [_guest(reader, *g) for g in guests if g is not None]
+    places = [o.name for o in built_objects if o is not None and o.solid and o.name]
+    orders = parse_orders(reader, doc.get("orders"), doc.value_mark("orders"), places)
     if reader.problems or robot is None or goals is None:
         return None
     # without a problem reported, every item parsed: none of these is None
@@ -280,6 +286,7 @@ def parse_world(doc: Any, name: str, diags: Diagnostics) -> World | None:
         goals=tuple(goals),
         start_mark=doc["robot"].value_mark("start"),
         crowds=tuple(c for c in crowds if c is not None),
+        orders=orders,
     )
     _check_places(reader, world, [g[2] for g in parsed_guests], doc.get("goals"))
     check_layout(reader, world, [o[2] for o in objects if o is not None])
@@ -296,9 +303,11 @@ def _generated(reader: Reader, doc: MarkedMap, world_name: str, name: str) -> Wo
                 f"'{key}' cannot go with 'generate': the generated room has its own",
                 "remove it, or write the room out with 'waiterbt world generate -o FILE'",
             )
+    orders = parse_orders(reader, doc.get("orders"), doc.value_mark("orders"), None)
     if spec is None or reader.problems:
         return None
-    return World(name=world_name, source=name, generator=(spec["kind"], spec["guests"]))
+    generator = (spec["kind"], spec["guests"])
+    return World(name=world_name, source=name, generator=generator, orders=orders)
 
 
 def _items(doc: MarkedMap, key: str) -> list[tuple[Any, Mark]]:

@@ -67,7 +67,8 @@ def sample_world(world: World, seed: int) -> World:
         return world
     if world.generator is not None:
         kind, level = world.generator
-        world = generated_world(kind, seed, level, accept=lambda w: crowd_problem(w, seed))
+        room = generated_world(kind, seed, level, accept=lambda w: crowd_problem(w, seed))
+        world = replace(room, orders=world.orders)  # table service: the file's orders
     rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=(WORLD_STREAM,)))
     thirst_key = (WORLD_STREAM, THIRST_STREAM)
     thirst_rng = np.random.default_rng(np.random.SeedSequence(int(seed), spawn_key=thirst_key))

@@ -1,0 +1,463 @@
+"""Table service: ``next_orders``, ``load`` and ``deliver`` (``docs/serving.md#table-service``).
+
+The orders come from the world's ``orders:`` (``waiterbt/world/orders.py``): the robot's
+order system draws the run's orders from the map and the seed, as the simulator does. Three
+blackboard keys of the run carry the service between the nodes:
+
+- ``orders``: the orders of the current trip (a tuple of
+  :class:`~waiterbt.world.orders.Order`), written by ``next_orders``, read by ``load``;
+  ``deliver`` removes each order it has handed over;
+- ``orders_done``: the ids of the orders handed over (a frozenset), written by ``deliver``.
+
+An order is *waiting* when it has been placed and is not done; an order whose hand-over
+failed (its table out of reach) is waiting again, and its glasses stay on the tray, so the
+next ``load`` puts on only what is missing.
+
+The stop order (:func:`stop_order`) minimises the sum over the trip's orders of the time
+from now to the hand-over of their drinks -- the order-to-table times less what the orders
+had already waited, which no order of stops changes: a weighted minimum-latency tour, each
+table weighted by its number of orders, on travel times estimated from the map's shortest
+paths (:func:`travel_time_s`) plus the hand-over time at each stop. Up to
+:data:`EXACT_STOPS` stops every permutation is tried; beyond, a greedy tour (the next stop
+the one with the least travel time per order) improved by 2-opt (reversing a stretch) and
+relocation (moving one stop) until neither improves it.
+"""
+
+from __future__ import annotations
+
+import itertools
+import math
+from collections.abc import Sequence
+from typing import Any
+
+from py_trees.common import Access, Status
+
+from waiterbt.core.params import Param
+from waiterbt.nodes.base import Leaf
+from waiterbt.nodes.navigate import Navigate
+from waiterbt.nodes.tray import glasses_on_tray
+from waiterbt.world.events import HandOver
+from waiterbt.world.events import Load as LoadRequest
+from waiterbt.world.orders import Order, OrderBook, table_names
+
+#: up to this many stops the stop order is exact (every permutation)
+EXACT_STOPS = 4
+ORDERS_KEY = "orders"
+DONE_KEY = "orders_done"
+
+
+# --- the stop order -------------------------------------------------------------------------------
+def latency(
+    order: Sequence[int],
+    times: Sequence[Sequence[float]],
+    weights: Sequence[float],
+    service_s: Sequence[float],
+) -> float:
+    """Sum over the stops of ``weight * time of its hand-over``, visiting ``order``.
+
+    ``times[i][j]`` is the travel time from point ``i`` to point ``j`` (0: where the robot
+    is, ``k + 1``: stop ``k``); ``service_s[k]`` how long the hand-over at stop ``k`` takes
+    (its drinks are handed over at its end)."""
+    t, here, total = 0.0, 0, 0.0
+    for k in order:
+        t += times[here][k + 1] + service_s[k]
+        total += weights[k] * t
+        here = k + 1
+    return total
+
+
+def stop_order(
+    times: Sequence[Sequence[float]],
+    weights: Sequence[float],
+    service_s: Sequence[float],
+    exact_up_to: int = EXACT_STOPS,
+) -> tuple[int, ...]:
+    """The order of the stops that minimises :func:`latency`: exact (every permutation) up to
+    ``exact_up_to`` stops, greedy + 2-opt + relocation beyond."""
+    n = len(weights)
+    if n <= exact_up_to:
+        best = min(
+            itertools.permutations(range(n)), key=lambda p: latency(p, times, weights, service_s)
+        )
+        return tuple(best)
+    # greedy: the next stop the one with the least (travel + hand-over) per order
+    left, here, tour = set(range(n)), 0, []
+    while left:
+        k = min(left, key=lambda s: (times[here][s + 1] + service_s[s]) / max(weights[s], 1e-9))
+        tour.append(k)
+        left.remove(k)
+        here = k + 1
+    best_cost = latency(tour, times, weights, service_s)
+    improved = True
+    while improved:
+        improved = False
+        candidates = []
+        for i in range(n - 1):
+            for j in range(i + 1, n):
+                candidates.append(tour[:i] + tour[i : j + 1][::-1] + tour[j + 1 :])  # 2-opt
+        for i in range(n):
+            rest = tour[:i] + tour[i + 1 :]
+            candidates += [rest[:j] + [tour[i]] + rest[j:] for j in range(n) if j != i]
+        for cand in candidates:
+            cost = latency(cand, times, weights, service_s)
+            if cost < best_cost - 1e-9:
+                tour, best_cost, improved = cand, cost, True
+                break
+    return tuple(tour)
+
+
+def travel_time_s(length_m: float, speed: float, accel: float, jerk: float) -> float:
+    """An estimate of a rest-to-rest drive of ``length_m`` (s): the length at ``speed`` plus
+    what starting and stopping cost with ``accel`` and ``jerk`` (each a ramp of
+    ``speed / accel + accel / jerk``, half of it lost)."""
+    if length_m <= 0:
+        return 0.0
+    ramp = speed / accel + accel / jerk
+    return length_m / speed + ramp
+
+
+# --- the nodes ----------------------------------------------------------------------------------
+class NextOrders(Leaf):
+    """Take the waiting orders that fit on the tray, oldest first, for the next trip.
+
+    Reads: the mission clock, the run's orders (the map's ``orders:``, drawn for the run's
+    seed), the tray's size (robot profile) and ``orders_done``. Writes ``orders``: the
+    waiting orders, oldest first, each taken if its drinks fit in what is left of the tray
+    (one that does not is left for the next trip, when it is the oldest), from at most
+    ``max_tables`` tables. Commands: a smooth stop while it waits.
+
+    SUCCESS with at least one order; FAILURE when none is waiting -- at once, or after
+    waiting ``wait_for`` (RUNNING meanwhile, standing still) -- and when the map has no
+    orders.
+    """
+
+    TYPE = "next_orders"
+    SUMMARY = "take the waiting orders that fit on the tray, oldest first, onto the blackboard"
+    PARAMS = (
+        Param("max_tables", "int", None, 6, "at most this many tables a trip", min=1, max=24),
+        Param("wait_for", "float", "s", 0.0, "wait this long for an order (RUNNING)", min=0.0),
+    )
+
+    def __init__(self, name: str, max_tables: int, wait_for: float):
+        super().__init__(name)
+        self.max_tables = max_tables
+        self.wait_for_s = wait_for
+        self.book: OrderBook | None = None
+        self.since = 0.0
+
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        self.blackboard.register_key(ORDERS_KEY, access=Access.WRITE)
+        self.blackboard.register_key(DONE_KEY, access=Access.READ)
+        self.book = None
+
+    def _book(self) -> OrderBook | None:
+        if self.book is None:
+            nav_map = self.run.nav_map
+            if nav_map is None or not nav_map.world.orders:
+                return None
+            world = nav_map.world
+            self.book = OrderBook(world.orders, table_names(world.solids()), self.run.seed)
+        return self.book
+
+    def initialise(self) -> None:
+        self.since = self.run.clock.now()
+
+    def update(self) -> Status:
+        run = self.run
+        book = self._book()
+        if book is None:
+            self.feedback_message = "the map has no orders"
+            return Status.FAILURE
+        done = self.blackboard.get(DONE_KEY) if self.blackboard.exists(DONE_KEY) else frozenset()
+        waiting = [o for o in book.placed(run.clock.now()) if o.id not in done]
+        chosen = take_orders(waiting, run.robot.tray.glasses, self.max_tables)
+        if chosen:
+            self.blackboard.set(ORDERS_KEY, tuple(chosen))
+            run.emit(f"orders: {len(chosen)} for {len({o.table for o in chosen})} tables")
+            return Status.SUCCESS
+        if run.clock.now() - self.since < self.wait_for_s - 1e-9:
+            run.engine.stop("smooth")
+            return Status.RUNNING
+        self.blackboard.set(ORDERS_KEY, ())
+        return Status.FAILURE
+
+
+def take_orders(waiting: Sequence[Order], glasses: int | None, max_tables: int) -> list[Order]:
+    """The orders of the next trip: oldest first, each that fits in what is left of
+    ``glasses`` (None: no limit), from at most ``max_tables`` tables."""
+    left = math.inf if glasses is None else glasses
+    tables: set[str] = set()
+    out = []
+    for order in sorted(waiting, key=lambda o: o.at_s):
+        if order.drinks > left:
+            continue
+        if order.table not in tables and len(tables) >= max_tables:
+            continue
+        out.append(order)
+        tables.add(order.table)
+        left -= order.drinks
+    return out
+
+
+class Load(Leaf):
+    """At the bar, the bar staff fill the glasses the trip's orders need.
+
+    Reads: the mission clock, ``orders`` (the trip's) and the glasses on the tray. Commands:
+    a smooth stop. Waits ``seconds_per_glass`` for each glass missing (the drinks of the
+    orders less the glasses already on the tray), then emits ``load N``; the bar staff put
+    them on (in the simulator: when the robot's rim is within 0.5 m of the object named
+    ``bar``).
+
+    RUNNING while the glasses are filled; SUCCESS when the tray holds the trip's drinks
+    (at once when it already does); FAILURE with no orders, no tray, or when the glasses are
+    still missing a tick after the request (not at the bar).
+    """
+
+    TYPE = "load"
+    SUMMARY = "at the bar: wait while the glasses of the trip's orders are filled"
+    PARAMS = (Param("seconds_per_glass", "float", "s", 6.0, "time to fill one glass", min=0.0),)
+
+    def __init__(self, name: str, seconds_per_glass: float):
+        super().__init__(name)
+        self.seconds_per_glass = seconds_per_glass
+        self.need = 0
+        self.missing = 0
+        self.done_s = 0.0
+        self.asked = False
+
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        self.blackboard.register_key(ORDERS_KEY, access=Access.READ)
+
+    def initialise(self) -> None:
+        run = self.run
+        run.engine.stop("smooth")
+        orders = self.blackboard.get(ORDERS_KEY) if self.blackboard.exists(ORDERS_KEY) else ()
+        self.need = sum(o.drinks for o in orders)
+        have = glasses_on_tray(run) or 0
+        self.missing = max(self.need - have, 0)
+        self.done_s = run.clock.now() + self.missing * self.seconds_per_glass
+        self.asked = False
+
+    def update(self) -> Status:
+        run = self.run
+        have = glasses_on_tray(run)
+        if self.need == 0 or have is None:
+            return Status.FAILURE
+        if have >= self.need:
+            return Status.SUCCESS
+        if self.asked:
+            return Status.FAILURE
+        if run.clock.now() >= self.done_s - 1e-9:
+            run.emit(LoadRequest(self.missing))
+            self.asked = True
+        return Status.RUNNING
+
+
+_NAV = {p.name: p for p in Navigate.PARAMS}
+
+
+class Deliver(Leaf):
+    """Take the trip's orders to their tables and hand each table its drinks.
+
+    Reads: ``orders``, the map, the odometry, the IR, the mission clock and the glasses on
+    the tray. Orders the tables to minimise the sum of the orders' order-to-table times
+    (exact up to 4 stops, greedy + 2-opt + relocation beyond; the module docstring), on
+    travel times estimated from the map's shortest paths at the mission's limits. Drives to
+    each with ``navigate`` (the same planner, follower, clearance, slosh margin and arrival
+    by the IR; ``gap`` from the table's outline, the nearest free side; tried again from
+    where the robot is, round the people it sees then, up to ``tries`` times), stands
+    ``seconds_per_glass`` for each of the table's glasses, then emits ``hand over N to
+    TABLE``: the glasses leave the tray (in the simulator: when the robot's rim is within
+    0.6 m of the table). An order whose glasses left the tray joins ``orders_done`` and
+    leaves ``orders``.
+
+    RUNNING on the way and at the tables; SUCCESS when every table has its drinks; FAILURE
+    when no order is loaded, or once every stop has been tried and one could not be reached
+    (navigate failed) or its glasses stayed on the tray (the hand-over was refused): those
+    orders are waiting again.
+    """
+
+    TYPE = "deliver"
+    SUMMARY = "visit the tables of the trip's orders in the best order and hand over the drinks"
+    PARAMS = (
+        Param("seconds_per_glass", "float", "s", 3.0, "hand-over time per glass", min=0.0),
+        Param(
+            "tries", "int", None, 3, "navigate to a table at most this many times", min=1, max=20
+        ),
+        _NAV["gap"],
+        _NAV["clearance"],
+        _NAV["corner_cut"],
+        _NAV["slosh_margin"],
+        _NAV["blocked_timeout"],
+    )
+    check = staticmethod(Navigate.check)
+
+    def __init__(
+        self,
+        name: str,
+        seconds_per_glass: float,
+        tries: int,
+        gap: float,
+        clearance: float,
+        corner_cut: float,
+        slosh_margin: float,
+        blocked_timeout: float,
+    ):
+        super().__init__(name)
+        self.seconds_per_glass = seconds_per_glass
+        self.tries = tries
+        self.tried = 0
+        self.nav_params: dict[str, Any] = {
+            "side": "nearest",
+            "gap": gap,
+            "clearance": clearance,
+            "corner_cut": corner_cut,
+            "slosh_margin": slosh_margin,
+            "blocked_timeout": blocked_timeout,
+        }
+        self.slosh_margin = slosh_margin
+        self.stops: list[tuple[str, tuple[Order, ...]]] = []
+        self.at_stop = 0
+        self.phase = "go"
+        self.until_s = 0.0
+        self.expect = 0  # glasses on the tray after the hand-over
+        self.failed = False
+        self.nav: Navigate | None = None
+        self.shared: Navigate | None = None  # keeps the planner between stops
+        self.setup_kwargs: dict[str, Any] = {}
+
+    def setup(self, **kwargs: Any) -> None:
+        super().setup(**kwargs)
+        self.blackboard.register_key(ORDERS_KEY, access=Access.WRITE)
+        self.blackboard.register_key(DONE_KEY, access=Access.WRITE)
+        self.setup_kwargs = kwargs
+        self.shared = None
+
+    def _navigate(self, table: str) -> Navigate:
+        nav = Navigate(f"{self.name} to {table}", table, **self.nav_params)
+        nav.setup(**self.setup_kwargs)
+        old = self.shared
+        if old is not None:  # the map's planner is built once per run
+            nav.planner, nav.outlines = old.planner, old.outlines
+            nav.expected, nav.turns, nav.corridor = old.expected, old.turns, old.corridor
+            if old.status != Status.RUNNING:
+                old.shutdown()  # its blackboard client
+        self.shared = nav
+        return nav
+
+    def initialise(self) -> None:
+        orders = self.blackboard.get(ORDERS_KEY) if self.blackboard.exists(ORDERS_KEY) else ()
+        by_table: dict[str, list[Order]] = {}
+        for o in orders:
+            by_table.setdefault(o.table, []).append(o)
+        tables = list(by_table)
+        self.stops = []
+        self.at_stop = 0
+        self.tried = 0
+        self.failed = False
+        self.nav = None
+        if not tables:
+            return
+        order = self._plan(tables, by_table) if len(tables) > 1 else (0,)
+        self.stops = [(tables[k], tuple(by_table[tables[k]])) for k in order]
+        self.run.emit("deliver: " + " then ".join(t for t, _ in self.stops))
+        self._go()
+
+    def _plan(self, tables: list[str], by_table: dict[str, list[Order]]) -> tuple[int, ...]:
+        """The stop order, on travel times between the goals beside the tables."""
+        from waiterbt.nav.goals import goal_candidates
+        from waiterbt.nav.planner import path_length
+
+        run = self.run
+        probe = self._navigate(tables[0])
+        planner = probe.planner_static()
+        nav_map = probe.nav_map
+        here = nav_map.to_map(run.pose())
+        points = [here]
+        gap = self.nav_params["gap"]
+        for t in tables:
+            goals = goal_candidates(nav_map, planner, t, "nearest", here, gap, run.robot)
+            points.append(goals[0] if goals else here)  # no free spot now: navigate will say
+        limits = run.engine.limits
+        times = [[0.0] * len(points) for _ in points]
+        for i, a in enumerate(points):
+            for j, b in enumerate(points):
+                if i != j and j > 0:
+                    path = planner.plan(a, b)
+                    length = path_length(path) if path is not None else 2 * math.dist(a, b)
+                    times[i][j] = travel_time_s(length, limits.speed, limits.accel, limits.jerk)
+        weights = [float(len(by_table[t])) for t in tables]
+        service = [self.seconds_per_glass * sum(o.drinks for o in by_table[t]) for t in tables]
+        return stop_order(times, weights, service)
+
+    def _go(self) -> None:
+        self.phase = "go"
+        self.tried += 1
+        self.nav = self._navigate(self.stops[self.at_stop][0])
+
+    def _next(self) -> Status:
+        self.at_stop += 1
+        self.tried = 0
+        if self.at_stop < len(self.stops):
+            self._go()
+            return Status.RUNNING
+        return Status.FAILURE if self.failed else Status.SUCCESS
+
+    def update(self) -> Status:
+        if not self.stops:
+            self.feedback_message = "no orders loaded"
+            return Status.FAILURE
+        run = self.run
+        table, orders = self.stops[self.at_stop]
+        drinks = sum(o.drinks for o in orders)
+        if self.phase == "go":
+            assert self.nav is not None
+            self.nav.tick_once()
+            status = self.nav.status
+            if status == Status.RUNNING:
+                return Status.RUNNING
+            if status != Status.SUCCESS and self.tried < self.tries:
+                run.emit(f"deliver: {table} not reached; trying again")
+                self._go()  # planned afresh, round the people seen now
+                return Status.RUNNING
+            if status != Status.SUCCESS:
+                run.emit(f"deliver: {table} out of reach")
+                self.failed = True
+                return self._next()
+            run.engine.stop("smooth")
+            self.phase = "hand"
+            self.until_s = run.clock.now() + drinks * self.seconds_per_glass
+            return Status.RUNNING
+        if self.phase == "hand":
+            run.engine.stop("smooth")
+            if run.clock.now() < self.until_s - 1e-9:
+                return Status.RUNNING
+            ids = tuple(o.id for o in orders)
+            self.expect = (glasses_on_tray(run) or 0) - drinks
+            run.emit(HandOver(table, ids, drinks, self.slosh_margin))
+            self.phase = "check"
+            return Status.RUNNING
+        # check: the glasses have left the tray (the observation's tray sensor)
+        have = glasses_on_tray(run)
+        if have is not None and have <= self.expect:
+            done = (
+                self.blackboard.get(DONE_KEY) if self.blackboard.exists(DONE_KEY) else frozenset()
+            )
+            self.blackboard.set(DONE_KEY, frozenset(done) | {o.id for o in orders})
+            left = [o for o in self.blackboard.get(ORDERS_KEY) if o not in orders]
+            self.blackboard.set(ORDERS_KEY, tuple(left))
+        else:
+            run.emit(f"deliver: {table} did not take its drinks")
+            self.failed = True
+        return self._next()
+
+    def terminate(self, new_status: Status) -> None:
+        if self.nav is not None and self.nav.status == Status.RUNNING:
+            self.nav.stop(Status.INVALID)
+
+    def shutdown(self) -> None:
+        for nav in {id(n): n for n in (self.nav, self.shared) if n is not None}.values():
+            nav.shutdown()
+        super().shutdown()
