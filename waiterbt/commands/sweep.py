@@ -135,6 +135,8 @@ def report(s: dict) -> str:
                 f"  longest wait per run   {w['mean']:.0f} s (95 % bootstrap"
                 f" {_num(w['ci95'][0], 0)}-{_num(w['ci95'][1], 0)}), max {w['max']:.0f} s",
             ]
+        if "table_service" in s:
+            lines += table_lines(s["table_service"])
         if slosh["max"] is not None:
             lines.append(
                 f"  slosh peak             max {100 * slosh['max']:.0f} % of freeboard,"
@@ -152,6 +154,32 @@ def report(s: dict) -> str:
             f" {stuck} run{'' if stuck == 1 else 's'} stuck 60 s or more"
         )
     return "\n".join(lines)
+
+
+def table_lines(t: dict) -> list[str]:
+    """The table-service lines of the report (docs/serving.md#table-service)."""
+
+    def pct(v: dict) -> str:
+        lo, hi = v["ci95"]
+        rate = 100 * (v["rate"] or 0.0)
+        return f"{v['count']} = {rate:.1f} % (95 % Wilson {100 * lo:.1f}-{100 * hi:.1f} %)"
+
+    def secs(v: dict) -> str:
+        value = "over the longest time seen" if v["value"] is None else f"{v['value']:.0f} s"
+        lo, hi = v["ci95"]
+        return f"{value} (95 % bootstrap {_num(lo, 0)}-{_num(hi, 0)} s; - is 'over')"
+
+    o, slosh = t["orders_per_hour"], t["delivered_glass_slosh_max"]
+    return [
+        f"  orders delivered/hour  {_num(o['value'], 1)} (95 % bootstrap"
+        f" {_num(o['ci95'][0], 1)}-{_num(o['ci95'][1], 1)}), of {t['orders']} orders placed",
+        f"  orders delivered       {pct(t['orders_delivered'])}",
+        f"  due orders delivered   {pct(t['orders_due_delivered'])} (placed 120 s before the end)",
+        f"  order-to-table p50     {secs(t['order_to_table_p50_s'])}",
+        f"  order-to-table p95     {secs(t['order_to_table_p95_s'])}",
+        f"  delivered glass slosh  max {_num(slosh, 3)} of the freeboard; runs with every glass in"
+        f" its margin {t['runs_every_glass_in_margin']['count']}",
+    ]
 
 
 def _num(value: float | None, digits: int = 2) -> str:

@@ -19,6 +19,8 @@ from typing import Any
 
 import numpy as np
 
+from waiterbt.core.survival import kaplan_meier
+
 #: the standard normal quantile of 97.5 %: two-sided 95 % intervals
 Z95 = 1.959963984540054
 BOOTSTRAP_RESAMPLES = 4000
@@ -96,6 +98,8 @@ def aggregate(summaries: list[dict[str, Any]]) -> dict[str, Any]:
     }
     if n and all("offers" in s for s in summaries):
         out.update(serving(summaries, hours))
+    if n and all("orders" in s for s in summaries):
+        out["table_service"] = table_service(summaries, hours)
     out["intervals"] = INTERVALS
     return out
 
@@ -165,3 +169,90 @@ def _pair(pair: tuple[float, float]) -> list[float | None]:
 def _r(value: float) -> float | None:
     value = float(value)
     return None if math.isnan(value) or math.isinf(value) else round(value, 6)
+
+
+# --- table service (docs/serving.md#table-service) ----------------------------------------------
+#: the table-service columns of the results CSV (empty for a world without orders)
+TABLE_FIELDS = (
+    "orders",
+    "orders_delivered",
+    "drinks_delivered",
+    "orders_due",
+    "orders_due_delivered",
+    "order_to_table_p50_s",
+    "order_to_table_p95_s",
+    "orders_per_hour",
+    "delivered_glass_slosh_max",
+    "delivered_glasses_in_margin",
+)
+#: resamples of the bootstrap of the pooled order-to-table quantiles (a Kaplan-Meier curve
+#: each: fewer than the other intervals' 4000, same generator seed)
+ORDER_RESAMPLES = 1000
+
+
+def _order_times(summary: dict[str, Any]) -> tuple[list[float], list[bool]]:
+    """One run's orders as (order-to-table time, delivered): an order not delivered is
+    censored at the run's end."""
+    end = float(summary["sim_time_s"])
+    times, seen = [], []
+    for at, _table, _drinks, handed in summary.get("order_log") or []:
+        times.append((handed if handed is not None else end) - at)
+        seen.append(handed is not None)
+    return times, seen
+
+
+def _quantiles(times: list[float], seen: list[bool]) -> tuple[float, float]:
+    """p50 and p95 of the Kaplan-Meier curve (inf: the curve never gets there)."""
+    curve = kaplan_meier(times, seen)
+    out = []
+    for q in (0.5, 0.95):
+        value = curve.quantile(q)
+        out.append(math.inf if value is None else value)
+    return out[0], out[1]
+
+
+def table_service(summaries: list[dict[str, Any]], hours: np.ndarray) -> dict[str, Any]:
+    """The table-service figures of runs in a world with orders: the orders delivered per
+    hour (pooled, bootstrap), the shares delivered -- of all orders and of those due (placed
+    at least 120 s before the run's end) -- with Wilson intervals over orders, the pooled
+    Kaplan-Meier p50 and p95 of the order-to-table time (undelivered orders censored at
+    their run's end; None: "over the longest time seen") with a bootstrap over runs, and the
+    delivered glasses' slosh peaks."""
+    total_h = hours.sum()
+    out: dict[str, Any] = {}
+    for key, field in (
+        ("orders_per_hour", "orders_delivered"),
+        ("drinks_per_hour", "drinks_delivered"),
+    ):
+        counts = np.array([s[field] for s in summaries], dtype=float)
+        value = counts.sum() / total_h if total_h > 0 else math.nan
+        out[key] = {"value": _r(value), "ci95": _pair(bootstrap_ratio(counts, hours))}
+    placed = sum(int(s["orders"]) for s in summaries)
+    out["orders"] = placed
+    out["orders_delivered"] = _share(sum(int(s["orders_delivered"]) for s in summaries), placed)
+    due = sum(int(s["orders_due"]) for s in summaries)
+    out["orders_due_delivered"] = _share(
+        sum(int(s["orders_due_delivered"]) for s in summaries), due
+    )
+    per_run = [_order_times(s) for s in summaries]
+    times = [t for ts, _ in per_run for t in ts]
+    seen = [o for _, os in per_run for o in os]
+    p50, p95 = _quantiles(times, seen) if times else (math.inf, math.inf)
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
+    draws = []
+    for idx in rng.integers(0, len(per_run), size=(ORDER_RESAMPLES, len(per_run))):
+        ts = [t for i in idx for t in per_run[i][0]]
+        os_ = [o for i in idx for o in per_run[i][1]]
+        draws.append(_quantiles(ts, os_) if ts else (math.inf, math.inf))
+    arr = np.array(draws, dtype=float)
+    for name, value, col in (("order_to_table_p50_s", p50, 0), ("order_to_table_p95_s", p95, 1)):
+        # no interpolation: a resample whose curve never gets there is inf, kept as it is
+        lo = np.percentile(arr[:, col], 2.5, method="lower")
+        hi = np.percentile(arr[:, col], 97.5, method="higher")
+        out[name] = {"value": _r(value), "ci95": [_r(lo), _r(hi)]}
+    peaks = [s["delivered_glass_slosh_max"] for s in summaries if s["delivered_glass_slosh_max"]]
+    out["delivered_glass_slosh_max"] = _r(max(peaks)) if peaks else None
+    out["runs_every_glass_in_margin"] = _share(
+        sum(bool(s["delivered_glasses_in_margin"]) for s in summaries), len(summaries)
+    )
+    return out

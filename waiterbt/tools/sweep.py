@@ -37,7 +37,7 @@ from waiterbt.bt.registry import Registry
 from waiterbt.core.errors import Diagnostics, UsageError, WaiterbtError
 from waiterbt.core.shipped import resolve_option
 from waiterbt.runtime.outcome import EXIT_CODES
-from waiterbt.tools.stats import aggregate
+from waiterbt.tools.stats import TABLE_FIELDS, aggregate
 
 #: the results CSV: one row per run, in the order runs finish ("world" empty: the mission's)
 CSV_FIELDS = (
@@ -71,6 +71,8 @@ CSV_FIELDS = (
     "drinks_served",
     "wasted_docks",
     "longest_wait_s",
+    # table service (docs/serving.md#table-service): empty for a world without orders
+    *TABLE_FIELDS,
 )
 
 
@@ -424,7 +426,17 @@ def _write_row(sink: tuple[IO[str], Any], record: RunRecord) -> None:
         "true_y": true[1],
     }
     f, writer = sink
-    writer.writerow(["" if values[k] is None else values[k] for k in CSV_FIELDS])
+    flags = {True: "true", False: "false"}
+    writer.writerow(
+        [
+            ""
+            if values[k] is None
+            else flags[values[k]]
+            if isinstance(values[k], bool)
+            else values[k]
+            for k in CSV_FIELDS
+        ]
+    )
     f.flush()
 
 

@@ -1,7 +1,9 @@
-# The ballroom (ballroom.yaml, the same room and guests) with table service: orders at 40 an
+# The ballroom (ballroom.yaml, the same room) with table service: orders at 40 an
 # hour, Poisson arrivals, each from one of the eight tables at random, 1 to 3 drinks
 # (docs/serving.md#table-service). The orders draw from their own random stream: the guests,
-# the IR and everything else of a seed are those of ballroom.yaml.
+# the IR and everything else of a seed are those of ballroom.yaml, but for two guests who
+# stood at the middle of the bar: it is the robot's pick-up place, kept clear, as a
+# restaurant keeps its robot's station clear.
 world: ballroom tables
 room: {width: 12.0, height: 10.0}
 robot: {start: [6.0, 0.7]}
@@ -18,10 +20,8 @@ objects:
   - table: {name: table 7, at: [4.25, 4.75], radius: 0.6}
   - table: {name: table 8, at: [7.75, 4.75], radius: 0.6}
 guests:
-  # at the bar
+  # at the bar: only at its ends -- the middle is the robot's pick-up place
   - stand: {at: [4.5, 8.95]}
-  - stand: {at: [5.5, 8.95]}
-  - stand: {at: [6.5, 8.95]}
   - stand: {at: [7.5, 8.95]}
   # at the tables
   - stand: {at: [2.5, 3.95]}
