@@ -8,7 +8,7 @@ from waiterbt.plugins import default_registry
 REQUIRED_LEAVES = {
     "random_direction", "accelerate", "cruise", "dock", "decelerate",
     "serve", "move", "estop_guard", "wait", "navigate", "tray_empty", "restock", "seek_guest",
-    "guest_ahead",
+    "guest_ahead", "next_orders", "load", "deliver",
 }  # fmt: skip
 
 

@@ -20,7 +20,8 @@ table weighted by its number of orders, on travel times estimated from the map's
 paths (:func:`travel_time_s`) plus the hand-over time at each stop. Up to
 :data:`EXACT_STOPS` stops every permutation is tried; beyond, a greedy tour (the next stop
 the one with the least travel time per order) improved by 2-opt (reversing a stretch) and
-relocation (moving one stop) until neither improves it.
+relocation (moving one stop) until neither improves it, from each stop as the first, the
+best of those tours kept.
 """
 
 from __future__ import annotations
@@ -73,20 +74,50 @@ def stop_order(
     exact_up_to: int = EXACT_STOPS,
 ) -> tuple[int, ...]:
     """The order of the stops that minimises :func:`latency`: exact (every permutation) up to
-    ``exact_up_to`` stops, greedy + 2-opt + relocation beyond."""
+    ``exact_up_to`` stops; beyond, from each stop as the first a greedy tour improved by 2-opt
+    and relocation, the best kept (``tests/nodes/test_tables_stop_order.py`` states its gap)."""
     n = len(weights)
     if n <= exact_up_to:
-        best = min(
+        exact = min(
             itertools.permutations(range(n)), key=lambda p: latency(p, times, weights, service_s)
         )
-        return tuple(best)
-    # greedy: the next stop the one with the least (travel + hand-over) per order
-    left, here, tour = set(range(n)), 0, []
+        return tuple(exact)
+    best: list[int] | None = None
+    best_cost = math.inf
+    for first in range(n):  # a greedy tour from each first stop, each improved locally
+        tour = _improved(_greedy(first, times, weights, service_s), times, weights, service_s)
+        cost = latency(tour, times, weights, service_s)
+        if cost < best_cost - 1e-9:
+            best, best_cost = tour, cost
+    assert best is not None
+    return tuple(best)
+
+
+def _greedy(
+    first: int,
+    times: Sequence[Sequence[float]],
+    weights: Sequence[float],
+    service_s: Sequence[float],
+) -> list[int]:
+    """``first``, then each time the stop with the least (travel + hand-over) per order."""
+    left = set(range(len(weights))) - {first}
+    tour, here = [first], first + 1
     while left:
         k = min(left, key=lambda s: (times[here][s + 1] + service_s[s]) / max(weights[s], 1e-9))
         tour.append(k)
         left.remove(k)
         here = k + 1
+    return tour
+
+
+def _improved(
+    tour: list[int],
+    times: Sequence[Sequence[float]],
+    weights: Sequence[float],
+    service_s: Sequence[float],
+) -> list[int]:
+    """2-opt (reverse a stretch) and relocation (move one stop) until neither improves."""
+    n = len(tour)
     best_cost = latency(tour, times, weights, service_s)
     improved = True
     while improved:
@@ -94,7 +125,7 @@ def stop_order(
         candidates = []
         for i in range(n - 1):
             for j in range(i + 1, n):
-                candidates.append(tour[:i] + tour[i : j + 1][::-1] + tour[j + 1 :])  # 2-opt
+                candidates.append(tour[:i] + tour[i : j + 1][::-1] + tour[j + 1 :])
         for i in range(n):
             rest = tour[:i] + tour[i + 1 :]
             candidates += [rest[:j] + [tour[i]] + rest[j:] for j in range(n) if j != i]
@@ -103,7 +134,7 @@ def stop_order(
             if cost < best_cost - 1e-9:
                 tour, best_cost, improved = cand, cost, True
                 break
-    return tuple(tour)
+    return tour
 
 
 def travel_time_s(length_m: float, speed: float, accel: float, jerk: float) -> float:
@@ -272,6 +303,9 @@ class Deliver(Leaf):
     TABLE``: the glasses leave the tray (in the simulator: when the robot's rim is within
     0.6 m of the table). An order whose glasses left the tray joins ``orders_done`` and
     leaves ``orders``.
+
+    Commands: what ``navigate`` commands on the way (velocity intents along the path, a final
+    stop on the goal), and a smooth stop at each table while the glasses are taken.
 
     RUNNING on the way and at the tables; SUCCESS when every table has its drinks; FAILURE
     when no order is loaded, or once every stop has been tried and one could not be reached

@@ -1,0 +1,87 @@
+"""deliver's stop order against brute force over every permutation, and next_orders' choice."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+import numpy as np
+import pytest
+
+from waiterbt.nodes.tables import latency, stop_order, take_orders
+from waiterbt.world.orders import Order
+
+
+def brute_force(times, weights, service):
+    return min(
+        latency(p, times, weights, service) for p in itertools.permutations(range(len(weights)))
+    )
+
+
+def random_case(rng, stops):
+    """Stops at random points of a 10 x 8 m room; travel times at 0.3 m/s plus 2 s a start."""
+    points = rng.uniform([0, 0], [10, 8], size=(stops + 1, 2))
+    times = [
+        [0.0 if i == j else math.dist(a, b) / 0.3 + 2.0 for j, b in enumerate(points)]
+        for i, a in enumerate(points)
+    ]
+    weights = [float(w) for w in rng.integers(1, 4, size=stops)]
+    service = [3.0 * float(d) for d in rng.integers(1, 4, size=stops)]
+    return times, weights, service
+
+
+def test_a_three_table_load_is_ordered_as_brute_force_orders_it():
+    # the robot at the bar (0, 0); tables at 2 m, 6 m and 3 m along a line the other way
+    xs = [0.0, 2.0, 6.0, -3.0]
+    times = [[abs(a - b) / 0.3 for b in xs] for a in xs]
+    weights, service = [1.0, 3.0, 1.0], [3.0, 9.0, 3.0]
+    order = stop_order(times, weights, service)
+    assert latency(order, times, weights, service) == brute_force(times, weights, service)
+    # the nearest table first is not best here: the table of three orders at 6 m goes first
+    # only after the one on the way to it
+    assert order == (0, 1, 2)
+    rng = np.random.default_rng(0)
+    for _ in range(200):
+        times, weights, service = random_case(rng, 3)
+        best = brute_force(times, weights, service)
+        assert latency(
+            stop_order(times, weights, service), times, weights, service
+        ) == pytest.approx(best)
+
+
+def test_the_heuristic_beyond_four_stops_is_within_half_a_percent_of_brute_force():
+    rng = np.random.default_rng(1)
+    gaps = []
+    for _ in range(300):
+        times, weights, service = random_case(rng, 6)
+        best = brute_force(times, weights, service)
+        got = latency(stop_order(times, weights, service), times, weights, service)
+        assert got >= best - 1e-9
+        gaps.append(got / best - 1.0)
+    # measured on these 300 random 6-stop cases: optimal in 298 (99.3 %), mean gap 0.0016 %,
+    # worst 0.38 % (a single greedy start with the same local search: optimal in 94.7 %, worst
+    # 6.3 %)
+    assert max(gaps) < 0.004
+    assert np.mean(gaps) < 2e-5
+    assert np.mean(np.array(gaps) < 1e-9) >= 0.99
+
+
+def test_up_to_four_stops_the_order_is_exact():
+    rng = np.random.default_rng(2)
+    for _ in range(100):
+        times, weights, service = random_case(rng, 4)
+        got = latency(stop_order(times, weights, service), times, weights, service)
+        assert got == pytest.approx(brute_force(times, weights, service))
+
+
+def test_next_orders_takes_the_oldest_that_fit_on_the_tray():
+    orders = [
+        Order("0.0", 5.0, "t1", 3),
+        Order("0.1", 1.0, "t2", 2),
+        Order("0.2", 9.0, "t3", 2),  # does not fit after t2's and t1's 5 of 6
+        Order("0.3", 12.0, "t4", 1),
+    ]
+    assert [o.id for o in take_orders(orders, 6, 6)] == ["0.1", "0.0", "0.3"]
+    assert [o.id for o in take_orders(orders, 6, 1)] == ["0.1"]
+    assert [o.id for o in take_orders(orders, None, 6)] == ["0.1", "0.0", "0.2", "0.3"]
+    assert take_orders([], 6, 6) == []

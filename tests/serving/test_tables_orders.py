@@ -1,0 +1,180 @@
+"""Orders in world files: every problem at its line and column; the orders of a seed; table
+service in a short mission (glasses leave the tray, the counts); undelivered orders censored."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+
+from waiterbt.core.errors import InvalidFile
+from waiterbt.mission.files import check_file
+from waiterbt.sim.orders import TableService
+from waiterbt.sim.serving import Serving
+from waiterbt.world.events import HandOver
+from waiterbt.world.model import load_world
+from waiterbt.world.orders import OrderBook
+
+ROBOT = Path(__file__).resolve().parents[2] / "robots" / "esther_tray.yaml"
+
+ROOM = """\
+room: {{width: 6, height: 5}}
+robot: {{start: [1, 1]}}
+objects:
+  - box: {{name: bar, at: [3, 4.7], size: [2, 0.6]}}
+  - table: {{name: t1, at: [1.5, 2.6], radius: 0.4}}
+  - table: {{name: t2, at: [4.5, 2.6], radius: 0.4}}
+orders:
+{orders}
+"""
+
+
+def world_file(tmp_path: Path, orders: str) -> Path:
+    path = tmp_path / "room.yaml"
+    path.write_text(ROOM.format(orders=orders))
+    return path
+
+
+def errors(path: Path) -> list[str]:
+    with pytest.raises(InvalidFile) as info:
+        load_world(path)
+    return [f"{d.mark.line}:{d.mark.col}: {d.message}" for d in info.value.diagnostics]
+
+
+@pytest.mark.parametrize(
+    ("orders", "expected"),
+    [
+        ("  - {at: 10 s, table: t9, drinks: 2}", "8:23: unknown table 't9'"),
+        ("  - {at: 10 s, table: t1, drinks: 40}", "8:35: 'drinks' must be <= 24, got 40"),
+        ("  - {at: -3 s, table: t1, drinks: 1}", "8:10: 'at' must be >= 0 s, got -3 s"),
+        ("  - stream: {rate: 40 /h, tables: [t1, t3]}", "8:40: unknown table 't3'"),
+        ("  - stream: {rate: 4000 /h}", "8:20: 'rate' must be <= 3600 /h, got 4000 /h"),
+        ("  - stream: {rate: 0 /h}", "8:20: 'rate' must be > 0 /h, got 0 /h"),
+        ("  - stream: {rate: 40 s}", "8:20: 'rate' is time (s) but must be frequency (/h)"),
+        ("  - stream: {rate: 40 /h, drinks: [3, 1]}", "8:39: 'drinks' [3, 1]: the high end"),
+        ("  - stream: {rate: 40 /h, tables: []}", "8:35: 'tables' names no table"),
+        ("  - {at: 10 s, table: t1}", "8:5: missing parameter 'drinks' for an order"),
+    ],
+)
+def test_every_order_problem_is_located(tmp_path, orders, expected):
+    found = errors(world_file(tmp_path, orders))
+    assert len(found) == 1 and found[0].startswith(expected), found
+
+
+def test_an_order_beyond_the_tray_is_an_error_of_the_mission_at_the_drinks(tmp_path):
+    world = world_file(tmp_path, "  - {at: 10 s, table: t1, drinks: 7}")
+    mission = tmp_path / "m.yaml"
+    mission.write_text(
+        f"mission: m\nrobot: {ROBOT}\nworld: room.yaml\ntree: {{wait: {{seconds: 1}}}}\n"
+    )
+    _, _, found = check_file(mission)
+    assert [(d.mark.file, d.mark.line, d.mark.col) for d in found] == [(str(world), 8, 35)]
+    assert "7 drinks does not fit on the robot's tray of 6 glasses" in found[0].message
+
+
+def test_a_generated_room_takes_only_streams_over_every_table(tmp_path):
+    path = tmp_path / "gen.yaml"
+    path.write_text(
+        "generate: {kind: restaurant}\n"
+        "orders:\n  - {at: 1 s, table: t1, drinks: 1}\n  - stream: {rate: 9 /h, tables: [t1]}\n"
+    )
+    found = errors(path)
+    assert [f[:4] for f in found] == ["3:22", "4:34"]
+    path.write_text("generate: {kind: restaurant}\norders: [stream: {rate: 9 /h}]\n")
+    assert load_world(path).orders[0].rate_per_s == pytest.approx(9 / 3600)
+
+
+def test_the_orders_of_a_seed_do_not_depend_on_how_far_ahead_they_were_read(tmp_path):
+    world = load_world(
+        world_file(
+            tmp_path,
+            "  - {at: 30 s, table: t2, drinks: 2}\n"
+            "  - stream: {rate: 60 /h, drinks: [1, 3]}\n"
+            "  - stream: {rate: 30 /h, tables: [t1]}",
+        )
+    )
+    whole = OrderBook(world.orders, ["t1", "t2"], seed=4).placed(3600.0)
+    stepwise = OrderBook(world.orders, ["t1", "t2"], seed=4)
+    for t in range(0, 3601, 7):
+        stepwise.placed(float(t))
+    assert stepwise.placed(3600.0) == whole
+    assert whole != OrderBook(world.orders, ["t1", "t2"], seed=5).placed(3600.0)
+    assert [o.at_s for o in whole] == sorted(o.at_s for o in whole)
+    assert ("0.0", 30.0, "t2", 2) in [(o.id, o.at_s, o.table, o.drinks) for o in whole]
+    # one hour at 60 + 30 an hour: a Poisson count of mean 90 (plus the fixed order)
+    assert 60 < len(whole) - 1 < 120
+    assert {o.table for o in whole if o.id.startswith("2.")} == {"t1"}
+    assert {o.drinks for o in whole if o.id.startswith("1.")} == {1, 2, 3}
+
+
+def test_an_order_never_delivered_is_censored_not_dropped():
+    world_orders = load_world_orders()
+    service = TableService(world_orders, ["t1", "t2"], seed=0)
+    serving = Serving([], glasses=6, rng=None, present=None)  # type: ignore[arg-type]
+    # both orders placed at 0 s; t1's drinks handed over at 100 s, t2's never
+    assert str(service.hand_over(serving, HandOver("t1", ("0.0",), 2, 0.5), 100.0, True)) == (
+        "delivered 2 to t1"
+    )
+    m = service.metrics(300.0)
+    assert (m["orders"], m["orders_delivered"], m["drinks_delivered"]) == (2, 1, 2)
+    assert m["order_to_table_p50_s"] == 100.0
+    # t2 waited at least 300 s: the curve never reaches 95 % ("over 300 s"); dropping it
+    # would have made every order delivered in 100 s
+    assert m["order_to_table_p95_s"] is None
+    assert m["order_log"] == [[0.0, "t1", 2, 100.0], [0.0, "t2", 1, None]]
+    assert serving.glasses == 4 and len(serving.delivered_peaks) == 2
+
+
+def test_a_hand_over_away_from_the_table_or_of_a_wrong_order_is_refused():
+    service = TableService(load_world_orders(), ["t1", "t2"], seed=0)
+    serving = Serving([], glasses=6, rng=None, present=None)  # type: ignore[arg-type]
+    request = HandOver("t1", ("0.0",), 2, 0.5)
+    assert str(service.hand_over(serving, request, 10.0, False)) == "refused: not at t1"
+    wrong = HandOver("t2", ("0.0",), 2, 0.5)
+    assert str(service.hand_over(serving, wrong, 10.0, True)).startswith("refused: no such order")
+    assert serving.glasses == 6 and service.metrics(10.0)["orders_delivered"] == 0
+
+
+def load_world_orders():
+    from waiterbt.world.orders import FixedOrder
+
+    return (FixedOrder(0.0, "t1", 2), FixedOrder(0.0, "t2", 1))
+
+
+MISSION = """\
+mission: t
+duration: 150
+limits: {{speed: 0.3, accel: 0.3, jerk: 0.5}}
+robot: {robot}
+world: room.yaml
+tree:
+  sequence:
+    - navigate: {{to: bar}}
+    - next_orders: {{wait_for: 10 s}}
+    - load: {{seconds_per_glass: 2 s}}
+    - deliver: {{seconds_per_glass: 1 s}}
+"""
+
+
+def test_a_short_tables_mission_delivers_every_order(run, tmp_path):
+    world_file(
+        tmp_path,
+        "  - {at: 1 s, table: t1, drinks: 2}\n  - {at: 2 s, table: t2, drinks: 1}\n"
+        "  - {at: 5 min, table: t2, drinks: 1}",  # after the run: never placed
+    )
+    path = tmp_path / "m.yaml"
+    path.write_text(MISSION.format(robot=ROBOT))
+    ran = run(str(path), seed=1)
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0 and not s["spilled"]
+    assert (s["orders"], s["orders_delivered"], s["drinks_delivered"]) == (2, 2, 3)
+    # the robot starts with a full tray of 6: no glass was loaded, 3 left it at the tables
+    assert s["tray_glasses"] == 3 and len(s["delivered_slosh_peak_ratios"]) == 3
+    assert s["delivered_glasses_in_margin"] is True
+    assert 0 < s["delivered_glass_slosh_max"] <= 0.5
+    handed = [row[3] for row in s["order_log"]]
+    assert all(h is not None for h in handed)
+    assert s["order_to_table_p95_s"] == pytest.approx(max(h - at for at, _, _, h in s["order_log"]))
+    events = list(ran.trace["event"])
+    assert any("delivered 2 to t1" in e for e in events)
+    assert any("delivered 1 to t2" in e for e in events)
