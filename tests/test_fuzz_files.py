@@ -28,6 +28,7 @@ from hypothesis import strategies as st
 
 from tests.conftest import MISSIONS, ROOT
 from waiterbt import cli
+from waiterbt.mission.files import peek_kind
 from waiterbt.runtime.outcome import EXIT_CODES
 
 EXAMPLES = int(os.environ.get("WAITERBT_FUZZ_EXAMPLES", "500"))
@@ -181,6 +182,13 @@ def _check(cli_main, capsys, sandbox: Path, kind: str, index: int, text: str) ->
     else:
         assert code == 2, (code, err)
         assert any(LOCATED.match(line) for line in err.splitlines()), err
+        return
+    if kind == "mission" and peek_kind(path) not in (None, "mission"):
+        # the mutant became another kind of file (a truncated mission that is only a
+        # 'robot: NAME' line): validate checked it as that; run refuses it, saying what it is
+        code = cli_main(["run", str(path), "--duration", "3", "--quiet"])
+        out, err = capsys.readouterr()
+        assert code == 2 and "not a mission" in err, (code, err)
         return
     if kind == "mission":
         argv = ["run", str(path), "--duration", "3", "--quiet"]

@@ -418,7 +418,10 @@ def _accepted(unit: str | None) -> str | None:
 
 def _unit_hint(unit: str, declared: str | None) -> str | None:
     """A "did you mean" for a misspelt unit, and the units this parameter accepts."""
-    parts = [h for h in (did_you_mean(unit, UNITS), _accepted(declared)) if h]
+    dimension = UNITS[declared][0] if declared else None
+    # a rate (/h, /min) is a hint only for a rate: 'km/h' for a length is no misspelt '/h'
+    known = [u for u in UNITS if not u.startswith("/") or dimension == "frequency"]
+    parts = [h for h in (did_you_mean(unit, known), _accepted(declared)) if h]
     return "; ".join(parts) or None
 
 
