@@ -178,3 +178,38 @@ def test_a_short_tables_mission_delivers_every_order(run, tmp_path):
     events = list(ran.trace["event"])
     assert any("delivered 2 to t1" in e for e in events)
     assert any("delivered 1 to t2" in e for e in events)
+
+
+TWO_TRIPS = """\
+mission: t
+duration: 300
+limits: {{speed: 0.3, accel: 0.3, jerk: 0.5}}
+robot: {robot}
+world: room.yaml
+tree:
+  sequence:
+    - navigate: {{to: bar}}
+    - next_orders
+    - load: {{seconds_per_glass: 2 s}}
+    - deliver: {{seconds_per_glass: 1 s}}
+    - navigate: {{to: bar}}
+    - next_orders
+    - load: {{seconds_per_glass: 2 s}}
+    - deliver: {{seconds_per_glass: 1 s}}
+"""
+
+
+def test_the_second_trip_loads_only_the_glasses_missing_at_the_bar(run, tmp_path):
+    # 5 + 3 drinks do not fit on 6 places: t1's 5 go first, t2's 3 wait for the next trip,
+    # when one glass is still on the tray and the bar staff fill 2 (2 s each)
+    world_file(tmp_path, "  - {at: 1 s, table: t1, drinks: 5}\n  - {at: 2 s, table: t2, drinks: 3}")
+    path = tmp_path / "m.yaml"
+    path.write_text(TWO_TRIPS.format(robot=ROBOT))
+    ran = run(str(path), seed=2)
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0 and not s["spilled"]
+    assert (s["orders_delivered"], s["drinks_delivered"], s["tray_glasses"]) == (2, 8, 0)
+    events = [e for e in ran.trace["event"] if e]
+    assert sum("loaded 2" in e for e in events) == 1
+    assert sum("load " in e for e in events) == 1  # the first trip needed no glass
+    assert len(s["delivered_slosh_peak_ratios"]) == 8
