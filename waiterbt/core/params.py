@@ -59,6 +59,8 @@ UNITS: dict[str, tuple[str, float]] = {
     "m/s^2": ("acceleration", 1.0),
     "m/s^3": ("jerk", 1.0),
     "Hz": ("frequency", 1.0),
+    "/min": ("frequency", 1 / 60.0),  # rates of events: orders per minute, per hour
+    "/h": ("frequency", 1 / 3600.0),
     "deg": ("angle", math.pi / 180.0),
     "rad": ("angle", 1.0),
     "rpm": ("angular speed", 2 * math.pi / 60.0),
@@ -416,7 +418,10 @@ def _accepted(unit: str | None) -> str | None:
 
 def _unit_hint(unit: str, declared: str | None) -> str | None:
     """A "did you mean" for a misspelt unit, and the units this parameter accepts."""
-    parts = [h for h in (did_you_mean(unit, UNITS), _accepted(declared)) if h]
+    dimension = UNITS[declared][0] if declared else None
+    # a rate (/h, /min) is a hint only for a rate: 'km/h' for a length is no misspelt '/h'
+    known = [u for u in UNITS if not u.startswith("/") or dimension == "frequency"]
+    parts = [h for h in (did_you_mean(unit, known), _accepted(declared)) if h]
     return "; ".join(parts) or None
 
 
