@@ -93,10 +93,11 @@ def test_units_are_a_pattern_of_the_parameters_dimension():
     import re
 
     length = re.compile(quantity_pattern("m"))
-    for text in ("30 cm", "0.3", "0.3 m", "300mm", "1e-1 m", "inf"):
+    for text in ("30 cm", "0.3", "0.3 m", "300mm", "1e-1 m"):
         assert length.match(text), text
-    for text in ("3 s", "30 furlongs", "m", "thirty cm"):
+    for text in ("3 s", "30 furlongs", "m", "thirty cm", "inf"):
         assert not length.match(text), text
+    assert re.match(quantity_pattern("m", infinite=True), "inf")
     node = schema("mission", default_registry())["definitions"]["strict.estop_guard"]
     rng = node["anyOf"][1]["properties"]["range"]
     assert rng["default"] == 0.3
@@ -187,3 +188,37 @@ def test_a_library_holds_definitions_only():
         assert not validator.is_valid({**library, **extra}), extra
     assert not validator.is_valid({"description": "no definitions"})
     assert validator.is_valid({"include": "other.yaml"})
+
+
+def _world_with_guest(**guest):
+    world = _load(ROOT / "missions/worlds/ballroom.yaml")
+    world["guests"] = [{"stand": {"at": [4.5, 8.95], **guest}}]
+    return world
+
+
+def test_inf_is_a_valid_quantity_only_where_the_parameter_declares_it():
+    # as the loader: a guest's 'leave' may be inf (it stays), its 'arrive' may not
+    world = _validator("world")
+    assert world.is_valid(_world_with_guest(leave="inf"))
+    assert world.is_valid(_world_with_guest(arrive="2 s", leave="inf"))
+    assert not world.is_valid(_world_with_guest(arrive="inf"))
+    # a finite-only node parameter: the range of an estop_guard
+    mission = _validator()
+    doc = {"mission": "m", "tree": {"estop_guard": {"range": "inf"}}}
+    assert not mission.is_valid(doc)
+    doc["tree"]["estop_guard"]["range"] = "30 cm"
+    assert mission.is_valid(doc)
+    # and the same for every float parameter of every node type, world object and profile
+    import waiterbt.robot.profile as robot
+    import waiterbt.world.model as model
+    from waiterbt.interop.schema import value_schema
+
+    params = [p for t in default_registry() for p in t.params]
+    params += [p for ps in model.OBJECT_KINDS.values() for p in ps]
+    params += [p for ps in model.GUEST_KINDS.values() for p in ps]
+    params += [p for ps in robot._SECTIONS.values() for p in ps]
+    floats = [p for p in params if p.kind == "float"]
+    assert any(p.infinite for p in floats) and len(floats) > 50
+    for p in floats:
+        accepts = jsonschema.Draft7Validator(value_schema(p)).is_valid("inf")
+        assert accepts == p.infinite, p.name

@@ -34,8 +34,10 @@ _DOLLAR = {"type": "string", "pattern": r"\$[A-Za-z_]", "description": "a subtre
 _SNAKE = r"^[a-z_][a-z0-9_]*$"
 
 
-def quantity_pattern(unit: str | None) -> str:
-    """A regex for a quantity written as text: ``"30 cm"`` for a length, ``"inf"``."""
+def quantity_pattern(unit: str | None, infinite: bool = False) -> str:
+    """A regex for a quantity written as text: ``"30 cm"`` for a length; ``"inf"`` too only
+    where the parameter declares that it means something (``infinite``), as the loaders
+    accept it (:class:`waiterbt.core.params.Param`)."""
     if unit is None:
         units: list[str] = []
     else:
@@ -46,7 +48,8 @@ def quantity_pattern(unit: str | None) -> str:
     if units:
         alternatives = "|".join(re.escape(u) for u in sorted(units, key=len, reverse=True))
         suffix = rf"\s*({alternatives})?"
-    return rf"^\s*({_NUMBER}{suffix}|inf|\.inf|infinity)\s*$"
+    words = "|inf|\\.inf|infinity" if infinite else ""
+    return rf"^\s*({_NUMBER}{suffix}{words})\s*$"
 
 
 def _number(param: Param) -> dict[str, Any]:
@@ -59,7 +62,7 @@ def _number(param: Param) -> dict[str, Any]:
 
 
 def _quantity(param: Param) -> dict[str, Any]:
-    text = {"type": "string", "pattern": quantity_pattern(param.unit)}
+    text = {"type": "string", "pattern": quantity_pattern(param.unit, bool(param.infinite))}
     if param.unit:
         text["description"] = f"a number with a unit, e.g. '1 {param.unit}'"
     return {"anyOf": [_number(param), text]}
