@@ -16,107 +16,34 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, Any
 
-from waiterbt.core.version import __version__
+from waiterbt.core.version import __version__ as __version__
 
 if TYPE_CHECKING:
-    from waiterbt.api import (
-        Collision,
-        Diagnostic,
-        Driver,
-        DriverError,
-        Guests,
-        InvalidFile,
-        Leaf,
-        LeafContractError,
-        Measured,
-        Mission,
-        MissionContext,
-        MotionLeaf,
-        NodeType,
-        Observation,
-        Param,
-        PluginError,
-        Recorder,
-        Registry,
-        Restock,
-        RobotProfile,
-        Serve,
-        SimulatedDriver,
-        SimulatedTime,
-        Spill,
-        Summary,
-        TickRecord,
-        Transition,
-        Truth,
-        UsageError,
-        WaiterbtError,
-        World,
-        default_registry,
-        driver_names,
-        is_mission_text,
-        load_mission,
-        load_robot,
-        load_world,
-        run_mission,
-        sweep,
-        validate,
-    )
+    # for type checkers: the names of waiterbt.api.__all__, the one list of the public API
+    from waiterbt.api import *  # noqa: F403
 
-__all__ = [
-    "Collision",
-    "Diagnostic",
-    "Driver",
-    "DriverError",
-    "Guests",
-    "InvalidFile",
-    "Leaf",
-    "LeafContractError",
-    "Measured",
-    "Mission",
-    "MissionContext",
-    "MotionLeaf",
-    "NodeType",
-    "Observation",
-    "Param",
-    "PluginError",
-    "Recorder",
-    "Registry",
-    "Restock",
-    "RobotProfile",
-    "Serve",
-    "SimulatedDriver",
-    "SimulatedTime",
-    "Spill",
-    "Summary",
-    "TickRecord",
-    "Transition",
-    "Truth",
-    "UsageError",
-    "WaiterbtError",
-    "World",
-    "__version__",
-    "default_registry",
-    "driver_names",
-    "is_mission_text",
-    "load_mission",
-    "load_robot",
-    "load_world",
-    "run_mission",
-    "sweep",
-    "validate",
-]
+
+def _public() -> list[str]:
+    """``waiterbt.__all__``: the API's names (``waiterbt.api.__all__``) and ``__version__``."""
+    import importlib
+
+    return [*importlib.import_module("waiterbt.api").__all__, "__version__"]
 
 
 def __getattr__(name: str) -> Any:
-    # PEP 562: the API is imported when first used, not by "import waiterbt"
-    if name in __all__:
+    # PEP 562: the API is imported when first used, not by "import waiterbt"; so is the list
+    # of its names, which is written once, in waiterbt.api (docs/api.md)
+    if name == "__all__":
+        value: Any = _public()
+    elif name.startswith("__") or name not in _public():
+        raise AttributeError(f"module 'waiterbt' has no attribute {name!r}")
+    else:
         import importlib
 
         value = getattr(importlib.import_module("waiterbt.api"), name)
-        globals()[name] = value
-        return value
-    raise AttributeError(f"module 'waiterbt' has no attribute {name!r}")
+    globals()[name] = value
+    return value
 
 
 def __dir__() -> list[str]:
-    return sorted(set(globals()) | set(__all__))
+    return sorted(set(globals()) | set(_public()))

@@ -23,6 +23,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from waiterbt.bt.hold import HoldState, MotionGrant
 from waiterbt.bt.registry import LeafContractError, NodeType, Registry
 from waiterbt.core.errors import Diagnostic, DriverError, InvalidFile, UsageError, WaiterbtError
 from waiterbt.core.params import Param
@@ -52,18 +53,21 @@ from waiterbt.world.model import World
 from waiterbt.world.model import load_world as _load_world_model
 from waiterbt.world.randomise import sample_world
 
+#: the public API, written only here: ``waiterbt.__all__`` is this list and ``__version__``
 __all__ = [
     "Collision",
     "Diagnostic",
     "Driver",
     "DriverError",
     "Guests",
+    "HoldState",
     "InvalidFile",
     "Leaf",
     "LeafContractError",
     "Measured",
     "Mission",
     "MissionContext",
+    "MotionGrant",
     "MotionLeaf",
     "NodeType",
     "Observation",

@@ -33,6 +33,24 @@ def test_every_name_in_all_resolves_and_import_waiterbt_loads_nothing_else():
     assert out.strip() == "['waiterbt', 'waiterbt.core', 'waiterbt.core.version']"
 
 
+def test_the_guard_protocol_is_public_and_all_is_written_once():
+    from waiterbt import api
+    from waiterbt.bt import hold
+
+    assert waiterbt.HoldState is hold.HoldState and waiterbt.MotionGrant is hold.MotionGrant
+    assert {"HoldState", "MotionGrant"} <= set(waiterbt.__all__)
+    # waiterbt.__all__ is derived from waiterbt.api.__all__, the one list
+    assert waiterbt.__all__ == [*api.__all__, "__version__"]
+    assert sorted(api.__all__) == api.__all__ and len(set(api.__all__)) == len(api.__all__)
+    init = (ROOT / "waiterbt" / "__init__.py").read_text()
+    assert '"HoldState"' not in init and '"run_mission"' not in init
+    # each public name is documented in docs/api.md
+    doc = (ROOT / "docs" / "api.md").read_text()
+    assert [n for n in api.__all__ if not re.search(rf"\b{n}\b", doc)] == []
+    with pytest.raises(AttributeError):
+        waiterbt.no_such_name  # noqa: B018
+
+
 def test_a_mission_loads_from_text_like_from_its_file():
     text = RHOMBUS.read_text()
     from_text = waiterbt.load_mission(text, base=MISSIONS)
