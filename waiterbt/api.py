@@ -47,6 +47,7 @@ from waiterbt.robot.profile import RobotProfile, load_robot
 from waiterbt.runtime.records import Recorder, TickRecord
 from waiterbt.runtime.runner import RunOptions, RunResult
 from waiterbt.runtime.runner import run_mission as _run
+from waiterbt.runtime.summary import attribute_keys
 from waiterbt.runtime.transitions import Transition
 from waiterbt.world.events import Collision, Restock, Serve, Spill
 from waiterbt.world.model import World
@@ -217,57 +218,20 @@ class Summary:
     transitions: tuple[Transition, ...] = field(default=(), repr=False)
     data: Mapping[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
-    #: the summary keys that are fields of their own (the rest go to ``extra``)
-    KEYS = (
-        "mission",
-        "driver",
-        "seed",
-        "status",
-        "sim_time_s",
-        "wall_time_s",
-        "ticks",
-        "distance_m",
-        "peak_speed",
-        "peak_accel",
-        "peak_jerk",
-        "estops",
-        "docks",
-        "collisions",
-        "spilled",
-        "slosh_peak_ratio",
-        "final_pose",
-        "true_distance_m",
-        "true_final_pose",
-        "tick_jitter_s",
-    )
+    #: the summary keys that are attributes of their own (the rest go to ``extra``), from
+    #: the one list of the summary's fields (:data:`waiterbt.runtime.summary.FIELDS`)
+    KEYS = attribute_keys()
 
     @classmethod
     def from_result(cls, result: RunResult) -> Summary:
         """The summary of a finished run (:class:`~waiterbt.runtime.runner.RunResult`)."""
         s = result.summary
-        true_pose = s.get("true_final_pose")
+        # the attributes of their own, a list (a pose) as a tuple
+        own: dict[str, Any] = {k: s.get(k) for k in cls.KEYS}
+        own = {k: tuple(v) if isinstance(v, list) else v for k, v in own.items()}
         return cls(
-            mission=s["mission"],
-            driver=s["driver"],
-            seed=s["seed"],
-            status=s["status"],
+            **own,
             exit_code=result.exit_code,
-            sim_time_s=s["sim_time_s"],
-            wall_time_s=s["wall_time_s"],
-            ticks=s["ticks"],
-            distance_m=s["distance_m"],
-            peak_speed=s["peak_speed"],
-            peak_accel=s["peak_accel"],
-            peak_jerk=s["peak_jerk"],
-            estops=s["estops"],
-            docks=s["docks"],
-            collisions=s["collisions"],
-            spilled=s["spilled"],
-            slosh_peak_ratio=s["slosh_peak_ratio"],
-            final_pose=(s["final_pose"][0], s["final_pose"][1]),
-            true_distance_m=s.get("true_distance_m"),
-            true_final_pose=(true_pose[0], true_pose[1]) if true_pose else None,
-            tick_jitter_s=s.get("tick_jitter_s"),
             extra={k: v for k, v in s.items() if k not in cls.KEYS},
             transitions=tuple(result.transitions),
             data=dict(s),

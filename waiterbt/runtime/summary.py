@@ -1,20 +1,206 @@
-"""The run's summary: what happened, in the fields ``docs/outcomes.md`` and the README list.
+"""The run's summary: what happened, in the fields :data:`FIELDS` lists.
 
 :func:`summarise` reads a run's commanded velocities, counters and ground truth (in
 simulation) and returns a JSON-ready dict; the runner writes it about once a wall second
 during a run and a final time at its end.
+
+:data:`FIELDS` is the one list of the summary's fields: what each means, which columns it
+has in ``waiterbt sweep``'s results CSV, and whether ``waiterbt.Summary`` has it as an
+attribute of its own (the rest go to ``Summary.extra``). ``Summary.KEYS``, the sweep's
+``CSV_FIELDS`` and the table in ``docs/outcomes.md#summary-fields`` (:func:`fields_table`;
+a test compares) are derived from it, so adding a field is one entry here (and the code
+that computes it).
 """
 
 from __future__ import annotations
 
 import math
 import time
+from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 
 from waiterbt.runtime.analysis import peaks, trapezoid_distance
 from waiterbt.runtime.view import RunView
+
+
+@dataclass(frozen=True)
+class SummaryField:
+    """One field of the summary.
+
+    Args:
+        name: its key in the summary JSON.
+        doc: what it means, for the docs table (Markdown, one line).
+        csv: its columns in the sweep's results CSV, in order: none (not in the CSV), its
+            name (a value), or one per item of a list (``final_pose``: ``final_x, final_y``).
+        attribute: ``waiterbt.Summary`` has it as an attribute of its own (else: ``extra``).
+    """
+
+    name: str
+    doc: str
+    csv: tuple[str, ...] = ()
+    attribute: bool = False
+
+
+def _field(name: str, doc: str, csv: bool | tuple[str, ...] = True, attribute: bool = False):
+    columns = (name,) if csv is True else () if csv is False else csv
+    return SummaryField(name, doc, columns, attribute)
+
+
+#: every field a summary may have, in the order a summary has them
+FIELDS: tuple[SummaryField, ...] = (
+    _field("mission", "the mission's name", attribute=True),
+    _field("driver", "the driver that ran it (`sim`, `hardware`, a plug-in's)", attribute=True),
+    _field("seed", "the random seed", attribute=True),
+    _field("status", "how the run ended (the table above)", attribute=True),
+    _field("sim_time_s", "mission time at the end (s)", attribute=True),
+    _field(
+        "wall_time_s",
+        "wall-clock time of the run (s; the machine's, not the mission's)",
+        attribute=True,
+    ),
+    _field("ticks", "ticks run, the stop at the end included", attribute=True),
+    _field(
+        "distance_m", "distance of the commanded velocity (trapezoidal rule; m)", attribute=True
+    ),
+    _field("peak_speed", "largest commanded speed (m/s)", attribute=True),
+    _field(
+        "peak_accel", "largest commanded acceleration (central differences; m/s²)", attribute=True
+    ),
+    _field("peak_jerk", "largest commanded jerk (central differences; m/s³)", attribute=True),
+    _field("estops", "emergency stops of the `estop_guard`s", attribute=True),
+    _field("docks", "`dock` nodes that brought the robot to rest", attribute=True),
+    _field(
+        "collisions",
+        "simulation: times the robot touched something (a collision ends the run: 0 or 1)",
+        attribute=True,
+    ),
+    _field(
+        "spilled",
+        "simulation: the drink rose over the rim (`true`/`false` in the CSV)",
+        attribute=True,
+    ),
+    _field(
+        "slosh_peak_ratio",
+        "simulation: the largest liquid rise over the freeboard (`null` on hardware)",
+        attribute=True,
+    ),
+    _field(
+        "final_pose",
+        "the odometry position at the end, start frame (m)",
+        ("final_x", "final_y"),
+        True,
+    ),
+    _field(
+        "true_distance_m", "simulation: the distance the robot truly travelled (m)", attribute=True
+    ),
+    _field(
+        "true_final_pose",
+        "simulation: the true position at the end, start frame (m)",
+        ("true_x", "true_y"),
+        True,
+    ),
+    _field(
+        "guests", "simulation: guests in the room at some time during the run (`docs/serving.md`)"
+    ),
+    _field(
+        "guests_total",
+        "simulation, only when some guest arrives late or leaves: every guest of the world",
+    ),
+    _field("serves", "simulation: `serve` nodes started"),
+    _field(
+        "offers", "simulation: serves with a guest within reach in front and a glass on the tray"
+    ),
+    _field("guests_offered", "simulation: distinct guests offered at least one drink"),
+    _field("drinks_served", "simulation: drinks taken"),
+    _field("wasted_docks", "simulation: serves with no guest within reach in front"),
+    _field(
+        "longest_wait_s",
+        "simulation: the longest time any guest went without an offer while in the room (s)",
+    ),
+    _field("offers_per_hour", "simulation: offers over the simulated hours", False),
+    _field("guests_offered_per_hour", "simulation: guests offered over the simulated hours", False),
+    _field("drinks_per_hour", "simulation: drinks taken over the simulated hours", False),
+    _field("tray_glasses", "simulation, with a tray: glasses on it at the end", False),
+    _field(
+        "empty_tray_serves",
+        "simulation, with a tray: serves to guests in reach with no glass left",
+        False,
+    ),
+    _field("restocks", "simulation, with a tray: restocks done", False),
+    _field(
+        "glass_slosh_peak_ratio",
+        "simulation, with a tray: the largest peak slosh of any one glass",
+        False,
+    ),
+    _field(
+        "delivered_slosh_peak_ratios",
+        "simulation, with a tray: the peak slosh of each glass taken, in order",
+        False,
+    ),
+    _field("longest_stall_s", "the longest time a working node ran without progress (s)", False),
+    _field(
+        "holding",
+        "while a run is held, in the summary written during it: `for_s` and `by` (what holds it)",
+        False,
+    ),
+    _field(
+        "estops_in_place",
+        "e-stops less than 5 cm from the previous one (a livelock's signature)",
+        False,
+    ),
+    _field(
+        "end", "where and why the run ended: `node`, `t_s`, `pose`, `true_pose`, `reason`", False
+    ),
+    _field(
+        "trace_capped_at_s",
+        "only when the trace reached its row cap: the mission time it stopped writing",
+        False,
+    ),
+    _field("trace_rows", "only when the trace reached its row cap: the rows written", False),
+    _field(
+        "tick_jitter_s",
+        "realtime runs: `p50`, `p99` and `max` lateness of the ticks (s)",
+        False,
+        True,
+    ),
+)
+
+
+def attribute_keys() -> tuple[str, ...]:
+    """The fields ``waiterbt.Summary`` has as attributes of their own, in order."""
+    return tuple(f.name for f in FIELDS if f.attribute)
+
+
+def csv_columns() -> tuple[str, ...]:
+    """The sweep's results CSV header: ``seed``, ``world`` (the sweep's), then every field's
+    columns in order."""
+    return ("seed", "world", *(c for f in FIELDS if f.name != "seed" for c in f.csv))
+
+
+def csv_values(summary: Mapping[str, Any]) -> dict[str, Any]:
+    """The CSV columns of ``summary``'s fields (a list split into its columns, a boolean as
+    ``true``/``false``, a field it lacks as ``""``); ``seed`` and ``world`` are the sweep's."""
+    out: dict[str, Any] = {}
+    for f in FIELDS:
+        value = summary.get(f.name)
+        if len(f.csv) > 1:
+            items = value or [None] * len(f.csv)
+            out.update(zip(f.csv, items, strict=True))
+        elif f.csv:
+            out[f.name] = ("true" if value else "false") if isinstance(value, bool) else value
+    return {k: "" if v is None else v for k, v in out.items()}
+
+
+def fields_table() -> str:
+    """The Markdown table of :data:`FIELDS` that ``docs/outcomes.md`` shows."""
+    rows = ["| field | meaning | sweep CSV |", "|---|---|---|"]
+    for f in FIELDS:
+        csv = ", ".join(f"`{c}`" for c in f.csv) or "--"
+        rows.append(f"| `{f.name}` | {f.doc} | {csv} |")
+    return "\n".join(rows) + "\n"
 
 
 def summarise(run: RunView) -> dict[str, Any]:

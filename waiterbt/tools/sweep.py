@@ -37,41 +37,12 @@ from waiterbt.bt.registry import Registry
 from waiterbt.core.errors import Diagnostics, UsageError, WaiterbtError
 from waiterbt.core.shipped import resolve_option
 from waiterbt.runtime.outcome import EXIT_CODES
+from waiterbt.runtime.summary import csv_columns, csv_values
 from waiterbt.tools.stats import aggregate
 
-#: the results CSV: one row per run, in the order runs finish ("world" empty: the mission's)
-CSV_FIELDS = (
-    "seed",
-    "world",
-    "mission",
-    "driver",
-    "status",
-    "sim_time_s",
-    "wall_time_s",
-    "ticks",
-    "distance_m",
-    "peak_speed",
-    "peak_accel",
-    "peak_jerk",
-    "estops",
-    "docks",
-    "collisions",
-    "spilled",
-    "slosh_peak_ratio",
-    "final_x",
-    "final_y",
-    "true_distance_m",
-    "true_x",
-    "true_y",
-    "guests",
-    "guests_total",
-    "serves",
-    "offers",
-    "guests_offered",
-    "drinks_served",
-    "wasted_docks",
-    "longest_wait_s",
-)
+#: the results CSV: one row per run, in the order runs finish ("world" empty: the mission's);
+#: the columns come from the summary's fields (waiterbt.runtime.summary.FIELDS)
+CSV_FIELDS = csv_columns()
 
 
 @dataclass(frozen=True)
@@ -410,21 +381,9 @@ def _open_results(out: str | None) -> tuple[IO[str], Any] | None:
 
 
 def _write_row(sink: tuple[IO[str], Any], record: RunRecord) -> None:
-    s = record.summary
-    final = s.get("final_pose") or [None, None]
-    true = s.get("true_final_pose") or [None, None]
-    values = {
-        **{k: s.get(k) for k in CSV_FIELDS},
-        "seed": record.seed,
-        "world": record.world or "",
-        "spilled": "true" if s["spilled"] else "false",
-        "final_x": final[0],
-        "final_y": final[1],
-        "true_x": true[0],
-        "true_y": true[1],
-    }
+    values = {**csv_values(record.summary), "seed": record.seed, "world": record.world or ""}
     f, writer = sink
-    writer.writerow(["" if values[k] is None else values[k] for k in CSV_FIELDS])
+    writer.writerow([values[k] for k in CSV_FIELDS])
     f.flush()
 
 
