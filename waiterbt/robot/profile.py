@@ -187,64 +187,144 @@ class RobotProfile:
 
 DEFAULT = RobotProfile()
 
+# the parameters of a profile file; each default is the profile's own (the dataclasses
+# above), written there once
 _TOP = [
-    Param("robot", "str", default="esther", doc="profile name"),
-    Param("radius", "float", "m", 0.25, "radius of the base disc", min=0.05, max=2.0),
-    Param("max_speed", "float", "m/s", 0.5, "hardware speed limit", min=0.0, exclusive_min=True),
+    Param("robot", "str", default=RobotProfile.name, doc="profile name"),
+    Param(
+        "radius", "float", "m", RobotProfile.radius_m, "radius of the base disc", min=0.05, max=2.0
+    ),
+    Param(
+        "max_speed",
+        "float",
+        "m/s",
+        RobotProfile.max_speed,
+        "hardware speed limit",
+        min=0.0,
+        exclusive_min=True,
+    ),
     Param(
         "base",
         "choice",
-        default="holonomic",
+        default=RobotProfile.base,
         doc="drive kind: waiterbt needs a holonomic one",
         choices=("holonomic", "differential"),
     ),
 ]
 _IR = [
-    Param("port", "str", default="/dev/ttyACM0", doc="Multiflex serial port or pyserial URL"),
-    Param("baud", "int", default=115200, min=1200),
-    Param("bearings", "list", "deg", DEFAULT_BEARINGS_DEG, "bearing of each of the 8 sensors"),
-    Param("fov", "float", "deg", 17.0, "field of view of one sensor", min=1.0, max=90.0),
-    Param("min_range", "float", "m", 0.05, "closer than this reads -inf", min=0.0),
-    Param("max_range", "float", "m", 1.2, "farther than this reads +inf", min=0.1, max=20.0),
-    Param("noise_sigma", "float", "m", 0.01, "Gaussian range noise (simulator)", min=0.0),
+    Param("port", "str", default=IRConfig.port, doc="Multiflex serial port or pyserial URL"),
+    Param("baud", "int", default=IRConfig.baud, min=1200),
+    Param("bearings", "list", "deg", IRConfig.bearings_deg, "bearing of each of the 8 sensors"),
     Param(
-        "dropout", "float", None, 0.002, "chance a reading is lost (simulator)", min=0.0, max=1.0
+        "fov", "float", "deg", IRConfig.fov_deg, "field of view of one sensor", min=1.0, max=90.0
     ),
-    Param("max_age", "float", "s", 0.2, "a frame older than this stops the robot", min=0.01),
+    Param("min_range", "float", "m", IRConfig.min_range_m, "closer than this reads -inf", min=0.0),
     Param(
-        "rate", "float", "Hz", 50.0, "measurement rate, divided among the sensors", min=0.1, max=1e4
+        "max_range",
+        "float",
+        "m",
+        IRConfig.max_range_m,
+        "farther than this reads +inf",
+        min=0.1,
+        max=20.0,
+    ),
+    Param(
+        "noise_sigma",
+        "float",
+        "m",
+        IRConfig.noise_sigma_m,
+        "Gaussian range noise (simulator)",
+        min=0.0,
+    ),
+    Param(
+        "dropout",
+        "float",
+        None,
+        IRConfig.dropout_prob,
+        "chance a reading is lost (simulator)",
+        min=0.0,
+        max=1.0,
+    ),
+    Param(
+        "max_age",
+        "float",
+        "s",
+        IRConfig.max_age_s,
+        "a frame older than this stops the robot",
+        min=0.01,
+    ),
+    Param(
+        "rate",
+        "float",
+        "Hz",
+        IRConfig.rate_hz,
+        "measurement rate, divided among the sensors",
+        min=0.1,
+        max=1e4,
     ),
     Param("cover", "list", None, None, "sensors covering each direction 1..8 (8 lists)"),
 ]
-_MOTOR_LAG = Param("motor_lag", "float", "s", 0.1, "first-order motor time constant", min=0.0)
+_MOTOR_LAG = Param(
+    "motor_lag", "float", "s", WheelConfig.motor_lag_s, "first-order motor time constant", min=0.0
+)
 _WHEELS = [
-    Param("port", "str", default="/dev/ttyUSB0", doc="Dynamixel bus serial port"),
-    Param("baud", "int", default=57600, min=9600),
-    Param("ids", "list", None, (1, 2, 3), "servo IDs of wheels 0, 1, 2"),
-    Param("angles", "list", "deg", (0.0, 120.0, 240.0), "angle of each wheel"),
-    Param("radius", "float", "m", 0.1, "wheel radius", min=0.0, exclusive_min=True),
-    Param("base", "float", "m", 0.2, "wheel distance from the centre", min=0.0, exclusive_min=True),
+    Param("port", "str", default=WheelConfig.port, doc="Dynamixel bus serial port"),
+    Param("baud", "int", default=WheelConfig.baud, min=9600),
+    Param("ids", "list", None, WheelConfig.ids, "servo IDs of wheels 0, 1, 2"),
+    Param("angles", "list", "deg", WheelConfig.angles_deg, "angle of each wheel"),
+    Param(
+        "radius", "float", "m", WheelConfig.radius_m, "wheel radius", min=0.0, exclusive_min=True
+    ),
+    Param(
+        "base",
+        "float",
+        "m",
+        WheelConfig.base_m,
+        "wheel distance from the centre",
+        min=0.0,
+        exclusive_min=True,
+    ),
     Param(
         "max_speed",
         "float",
         "rad/s",
-        45.0 * 2 * math.pi / 60.0,
+        WheelConfig.max_speed_rad_s,
         "wheel speed limit",
         min=0.0,
         exclusive_min=True,
     ),
-    Param("signs", "list", None, (1, 1, 1), "+1 or -1 per wheel (calibration)"),
-    Param("watchdog", "float", "s", 0.1, "servo bus watchdog (0 disables)", min=0.0, max=2.54),
+    Param("signs", "list", None, WheelConfig.signs, "+1 or -1 per wheel (calibration)"),
+    Param(
+        "watchdog",
+        "float",
+        "s",
+        WheelConfig.watchdog_s,
+        "servo bus watchdog (0 disables)",
+        min=0.0,
+        max=2.54,
+    ),
     _MOTOR_LAG,
 ]
 _GLASS = [
-    Param("radius", "float", "m", 0.035, "inner radius", min=0.005, max=0.2),
-    Param("fill", "float", "m", 0.08, "liquid height", min=0.005, max=0.5),
+    Param("radius", "float", "m", GlassConfig.radius_m, "inner radius", min=0.005, max=0.2),
+    Param("fill", "float", "m", GlassConfig.fill_m, "liquid height", min=0.005, max=0.5),
     Param(
-        "freeboard", "float", "m", 0.01, "rim height above the liquid", min=0.0, exclusive_min=True
+        "freeboard",
+        "float",
+        "m",
+        GlassConfig.freeboard_m,
+        "rim height above the liquid",
+        min=0.0,
+        exclusive_min=True,
     ),
     Param(
-        "damping", "float", None, 0.01, "damping ratio of the first slosh mode", min=0.0, max=1.0
+        "damping",
+        "float",
+        None,
+        GlassConfig.damping,
+        "damping ratio of the first slosh mode",
+        min=0.0,
+        max=1.0,
     ),
 ]
 _SIM = [
@@ -253,7 +333,7 @@ _SIM = [
         "odometry_slip",
         "float",
         None,
-        0.02,
+        SimConfig.odometry_slip,
         "relative wheel-speed noise in odometry",
         min=0.0,
         max=1.0,
@@ -262,19 +342,27 @@ _SIM = [
         "wheel_scale",
         "float",
         None,
-        0.02,
+        SimConfig.wheel_scale,
         "relative error of each wheel's effective radius, drawn per run",
         min=0.0,
         max=0.5,
     ),
 ]
 _ROS = [
-    Param("url", "str", default="ws://localhost:9090", doc="rosbridge_server WebSocket URL"),
-    Param("cmd_topic", "str", default="/cmd_vel", doc="velocity command topic"),
-    Param("cmd_type", "choice", default=CMD_TYPES[0], doc="its message type", choices=CMD_TYPES),
-    Param("frame_id", "str", default="base_link", doc="frame of a TwistStamped command"),
-    Param("odom_topic", "str", default="/odom", doc="nav_msgs/msg/Odometry topic"),
-    Param("source", "choice", default="range", doc="range topics or a scan", choices=RANGE_SOURCES),
+    Param("url", "str", default=RosConfig.url, doc="rosbridge_server WebSocket URL"),
+    Param("cmd_topic", "str", default=RosConfig.cmd_topic, doc="velocity command topic"),
+    Param(
+        "cmd_type", "choice", default=RosConfig.cmd_type, doc="its message type", choices=CMD_TYPES
+    ),
+    Param("frame_id", "str", default=RosConfig.frame_id, doc="frame of a TwistStamped command"),
+    Param("odom_topic", "str", default=RosConfig.odom_topic, doc="nav_msgs/msg/Odometry topic"),
+    Param(
+        "source",
+        "choice",
+        default=RosConfig.source,
+        doc="range topics or a scan",
+        choices=RANGE_SOURCES,
+    ),
     Param(
         "range_topics",
         "list",
@@ -282,22 +370,62 @@ _ROS = [
         RosConfig.range_topics,
         "one sensor_msgs/msg/Range topic per sensor",
     ),
-    Param("scan_topic", "str", default="/scan", doc="sensor_msgs/msg/LaserScan topic"),
-    Param("scan_offset", "vec2", "m", (0.0, 0.0), "the lidar's origin in the base frame"),
-    Param("scan_yaw", "float", "deg", 0.0, "the lidar's mounting yaw", min=-360.0, max=360.0),
-    Param("max_age", "float", "s", 0.5, "older odometry or ranges stop the robot", min=0.01),
-    Param("connect_timeout", "float", "s", 5.0, "how long to try reaching rosbridge", min=0.1),
-    Param("clock_tolerance", "float", "s", 1.0, "largest accepted robot clock offset", min=0.001),
-    Param("use_sim_time", "bool", default=False, doc="follow the robot's /clock (a simulation)"),
+    Param("scan_topic", "str", default=RosConfig.scan_topic, doc="sensor_msgs/msg/LaserScan topic"),
+    Param(
+        "scan_offset", "vec2", "m", RosConfig.scan_offset_m, "the lidar's origin in the base frame"
+    ),
+    Param(
+        "scan_yaw",
+        "float",
+        "deg",
+        RosConfig.scan_yaw_deg,
+        "the lidar's mounting yaw",
+        min=-360.0,
+        max=360.0,
+    ),
+    Param(
+        "max_age",
+        "float",
+        "s",
+        RosConfig.max_age_s,
+        "older odometry or ranges stop the robot",
+        min=0.01,
+    ),
+    Param(
+        "connect_timeout",
+        "float",
+        "s",
+        RosConfig.connect_timeout_s,
+        "how long to try reaching rosbridge",
+        min=0.1,
+    ),
+    Param(
+        "clock_tolerance",
+        "float",
+        "s",
+        RosConfig.clock_tolerance_s,
+        "largest accepted robot clock offset",
+        min=0.001,
+    ),
+    Param(
+        "use_sim_time",
+        "bool",
+        default=RosConfig.use_sim_time,
+        doc="follow the robot's /clock (a simulation)",
+    ),
     Param(
         "sensor_qos",
         "choice",
-        default="best_effort",
+        default=RosConfig.sensor_qos,
         doc="--driver ros2: the readings' QoS reliability",
         choices=("best_effort", "reliable"),
     ),
 ]
-_TRAY = [Param("glasses", "int", None, None, "places for glasses on the tray", min=1, max=100)]
+_TRAY = [
+    Param(
+        "glasses", "int", None, TrayConfig.glasses, "places for glasses on the tray", min=1, max=100
+    )
+]
 _SECTIONS = {
     "ir": _IR,
     "wheels": _WHEELS,
