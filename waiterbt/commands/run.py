@@ -34,8 +34,6 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
         "--realtime", action="store_true", help="tick on the wall clock (always with hardware)"
     )
-    parser.add_argument("--trace", metavar="FILE.csv", help="write one CSV row per tick")
-    parser.add_argument("--summary", metavar="FILE.json", help="write the summary as JSON")
     parser.add_argument(
         "--speed",
         type=float,
@@ -131,8 +129,6 @@ def run(args: argparse.Namespace) -> int:
         # --speed paces a simulation (a driver of something real always goes as fast as life)
         realtime=args.realtime or args.speed is not None,
         speed=1.0 if args.speed is None else args.speed,
-        trace=args.trace,
-        summary=args.summary,
         progress=None if args.quiet else _Progress(),
         recorders=recorders,
         hold_limit_s=args.hold_limit,

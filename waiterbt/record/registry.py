@@ -55,6 +55,9 @@ class RecorderKind:
     extra: str | None = None
     #: where it comes from: ``waiterbt`` or a plug-in's distribution
     origin: str = "waiterbt"
+    #: the argparse attribute of its value (default ``recorder_NAME``); ``--trace`` and
+    #: ``--summary`` keep ``trace`` and ``summary``, which ``--plot`` and scripts read
+    option: str | None = None
 
     @property
     def flag(self) -> str:
@@ -62,7 +65,7 @@ class RecorderKind:
 
     @property
     def dest(self) -> str:
-        return "recorder_" + self.name.replace("-", "_")
+        return self.option or "recorder_" + self.name.replace("-", "_")
 
     def recorder_class(self) -> Any:
         """The class (a built-in's imported now).
@@ -97,9 +100,23 @@ class RecorderKind:
         return cls() if self.argument is None else cls(value)
 
 
-#: the built-in recorders besides ``--trace`` and ``--summary`` (the runner's own records),
-#: in the order ``waiterbt run --help`` lists them
+#: the built-in recorders, in the order ``waiterbt run --help`` lists them (and a run opens,
+#: ticks and closes them: the trace is complete before ``--plot`` draws it)
 BUILTIN: tuple[RecorderKind, ...] = (
+    RecorderKind(
+        "trace",
+        "waiterbt.runtime.records:CsvTrace",
+        "write one CSV row per tick",
+        "FILE.csv",
+        option="trace",
+    ),
+    RecorderKind(
+        "summary",
+        "waiterbt.runtime.records:SummaryJson",
+        "write the summary as JSON",
+        "FILE.json",
+        option="summary",
+    ),
     RecorderKind(
         "plot",
         "waiterbt.record.plot:PlotRecorder",
@@ -146,7 +163,7 @@ def plugin_recorders(scanned: Any = None) -> list[RecorderKind]:
         PluginError: one cannot be imported, is not a class with ``open``, ``tick`` and
             ``close``, has no ``HELP``, or takes a built-in recorder's name.
     """
-    builtin = {k.name for k in BUILTIN} | {"trace", "summary"}
+    builtin = {k.name for k in BUILTIN}
     out: list[RecorderKind] = []
     for ep in plugin_entry_points(RECORDER_GROUP, scanned):
         if ep.name in builtin:

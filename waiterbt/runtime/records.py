@@ -12,6 +12,12 @@ changes of each tick in ``record.transitions`` (:mod:`waiterbt.runtime.transitio
 :class:`CsvTrace` is the ``--trace`` recorder: one CSV row per tick, at most
 :data:`MAX_TRACE_ROWS` of them (about 150 MB): past that it stops writing and the summary
 says where (``trace_capped_at_s``), so a long run never fills the disk.
+
+:class:`SummaryJson` is the ``--summary`` recorder. It uses the one optional part of the
+protocol, ``on_summary(run, summary)``: a recorder that has it is told of each summary the
+run makes -- about once a wall second during the run, and the final one before any recorder
+is closed, even when the run ended before the recorders were opened (a driver that would
+not open), so the file always holds the outcome.
 """
 
 from __future__ import annotations
@@ -25,7 +31,7 @@ import py_trees
 from waiterbt.drivers.simulated import Truth
 from waiterbt.nodes.run_context import MissionContext
 from waiterbt.robot.perception import Observation
-from waiterbt.runtime.trace import TraceWriter, fmt
+from waiterbt.runtime.trace import SummaryWriter, TraceWriter, fmt
 from waiterbt.runtime.transitions import Transition
 from waiterbt.runtime.view import RunView
 
@@ -136,3 +142,26 @@ class CsvTrace:
     def close(self, run: RunView) -> None:
         if self.writer is not None:
             self.writer.close()
+
+
+class SummaryJson:
+    """The ``--summary`` recorder: keeps a JSON file holding the run's latest summary, the
+    final one at the end (each write replaces the file atomically; ``docs/outcomes.md``)."""
+
+    wants_transitions = False
+
+    def __init__(self, path: str | Path):
+        self.path = Path(path)
+        self.writer = SummaryWriter(self.path)
+
+    def open(self, run: RunView) -> None:
+        pass
+
+    def tick(self, run: RunView, record: TickRecord) -> None:
+        pass
+
+    def on_summary(self, run: RunView, summary: dict[str, Any]) -> None:
+        self.writer.write(summary)
+
+    def close(self, run: RunView) -> None:
+        pass

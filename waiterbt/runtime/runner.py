@@ -47,10 +47,9 @@ from waiterbt.runtime.outcome import (
     Ending,
     StallWatch,
 )
-from waiterbt.runtime.records import CsvTrace, Recorder, TickRecord
+from waiterbt.runtime.records import CsvTrace, Recorder, SummaryJson, TickRecord
 from waiterbt.runtime.stopping import STOP_TIMEOUT_S, bring_to_rest, halt
 from waiterbt.runtime.summary import summarise
-from waiterbt.runtime.trace import SummaryWriter
 from waiterbt.runtime.transitions import Transition, TransitionLog
 from waiterbt.world.events import Collision, Spill, WorldEvent
 from waiterbt.world.model import World, load_world
@@ -184,16 +183,19 @@ class Run:
         self.driver_name = (
             options.driver if driver is None else _driver_name(driver, type(driver).__name__)
         )
+        # --trace and --summary (and RunOptions.trace, .summary) are recorders like the rest
         recorders: list[Recorder] = [CsvTrace(options.trace)] if options.trace else []
+        recorders += [SummaryJson(options.summary)] if options.summary else []
         recorders += list(options.recorders)
         self.recorders = recorders
+        #: the recorders told of each summary the run makes (``on_summary``: --summary)
+        self.summary_readers = [r for r in recorders if callable(getattr(r, "on_summary", None))]
         wants = options.keep_transitions or any(
             getattr(r, "wants_transitions", False) for r in recorders
         )
         self.transition_log = (
             TransitionLog(self.tree, keep=options.keep_transitions) if wants else None
         )
-        self.summary_out = SummaryWriter(options.summary)
         self.ticks = 0
         self.vx = array("d")
         self.vy = array("d")
@@ -428,14 +430,16 @@ class Run:
             return
         self._last_report = now
         summary = self.summary()
-        self.summary_out.write(summary)
+        for reader in self.summary_readers:
+            reader.on_summary(self, summary)  # type: ignore[attr-defined]
         if self.options.progress:
             self.options.progress(summary)
 
     def _finish(self) -> None:
         try:
             self.final_summary = self.summary()
-            self.summary_out.write(self.final_summary)
+            for reader in self.summary_readers:  # opened or not: the outcome is kept
+                reader.on_summary(self, self.final_summary)  # type: ignore[attr-defined]
         finally:
             try:
                 for recorder in self._opened:
