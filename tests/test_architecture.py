@@ -382,3 +382,27 @@ def test_recorders_see_the_run_through_its_view_not_the_runner_or_the_nodes(grap
         if imported == "waiterbt.runtime.runner" or imported.startswith("waiterbt.nodes")
     ]
     assert bad == []
+
+
+def world_samplings(path: Path) -> list[str]:
+    """Where ``path`` loads a world file and samples it in one expression
+    (``sample_world(load_world(...), seed)``): that is :func:`world_of_seed`'s, once."""
+    found = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if not (isinstance(node, ast.Call) and getattr(node.func, "id", None) == "sample_world"):
+            continue
+        if any(isinstance(a, ast.Call) and getattr(a.func, "id", "") == "load_world"
+               for a in node.args):  # fmt: skip
+            found.append(f"{path.name}:{node.lineno}")
+    return found
+
+
+def test_checker_finds_a_world_loaded_and_sampled_in_place(tmp_path):
+    path = tmp_path / "m.py"
+    path.write_text("w = sample_world(load_world(p), seed)\nv = sample_world(base, seed)\n")
+    assert world_samplings(path) == ["m.py:1"]
+
+
+def test_a_world_file_is_loaded_and_sampled_in_one_place():
+    hits = [hit for path in sorted(PACKAGE_DIR.rglob("*.py")) for hit in world_samplings(path)]
+    assert [hit.split(":")[0] for hit in hits] == ["randomise.py"], hits  # world_of_seed

@@ -49,11 +49,10 @@ def run(args: argparse.Namespace) -> int:
         else (mission.world_path if mission is not None else None)
     )
     if world_path:
-        from waiterbt.world.model import load_world
-        from waiterbt.world.randomise import sample_world
+        from waiterbt.world.randomise import world_of_seed
 
         seed = args.seed if args.seed is not None else (mission.seed if mission else 0)
-        world = sample_world(load_world(world_path), seed)
+        world = world_of_seed(world_path, seed)
     guests: Path | None = Path(args.guests) if args.guests else guests_path_for(args.trace)
     if not args.guests and guests is not None and not guests.exists():
         guests = None

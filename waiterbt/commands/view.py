@@ -233,13 +233,12 @@ class _Viewer:
     def _open_driver(self, mission: Any) -> Any:
         """The simulator for ``mission`` as the runner would open it (same world, seed)."""
         from waiterbt.robot.profile import load_robot
-        from waiterbt.world.model import load_world
-        from waiterbt.world.randomise import sample_world
+        from waiterbt.world.randomise import world_of_seed
 
         seed = mission.seed if self.args.seed is None else self.args.seed
         robot = load_robot(self.args.robot or mission.robot_path)
         path = self.args.world or mission.world_path
-        world = sample_world(load_world(path), seed) if path else None
+        world = world_of_seed(path, seed) if path else None
         return driver_class(self.args.driver).open(robot=robot, world=world, seed=seed)
 
     def loop(self) -> int:

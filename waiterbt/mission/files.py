@@ -26,8 +26,8 @@ from waiterbt.mission.loader import check_mission
 from waiterbt.mission.model import Mission
 from waiterbt.plugins import default_registry
 from waiterbt.robot.profile import DEFAULT, RobotProfile, load_robot
-from waiterbt.world.model import check_start, load_world
-from waiterbt.world.randomise import sample_world
+from waiterbt.world.model import check_start
+from waiterbt.world.randomise import world_of_seed
 
 KINDS = ("mission", "world", "robot", "library")
 _WORLD_KEYS = {"world", "room", "objects", "guests", "goals"}
@@ -112,7 +112,7 @@ def check_file(
 def check_world(path: str | Path, robot: RobotProfile, seed: int) -> None:
     """Load the world (sampled with ``seed``) and check the robot's disc fits at its start;
     raise :class:`InvalidFile` with every problem."""
-    world = sample_world(load_world(path), seed)
+    world = world_of_seed(path, seed)
     diags = Diagnostics()
     check_start(world, robot.radius_m, diags)
     diags.raise_if_errors()

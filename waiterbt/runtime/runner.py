@@ -52,9 +52,9 @@ from waiterbt.runtime.stopping import STOP_TIMEOUT_S, bring_to_rest, halt
 from waiterbt.runtime.summary import summarise
 from waiterbt.runtime.transitions import Transition, TransitionLog
 from waiterbt.world.events import Collision, Spill, WorldEvent
-from waiterbt.world.model import World, load_world
+from waiterbt.world.model import World
 from waiterbt.world.places import NavMap, load_map, static_map
-from waiterbt.world.randomise import sample_world
+from waiterbt.world.randomise import world_of_seed
 
 __all__ = ["EXIT_CODES", "STOP_TIMEOUT_S", "Run", "RunOptions", "RunResult", "run_mission"]
 
@@ -118,7 +118,7 @@ def _world_of(value: str | World | None, mission: Mission, seed: int) -> World |
         return value
     path = resolve_option("world", value, "world") if value else mission.world_path
     # a randomised world is sampled from the run's seed: the same seed, the same evening
-    return sample_world(load_world(path), seed) if path else None
+    return world_of_seed(path, seed) if path else None
 
 
 def _driver_name(driver: Driver, fallback: str) -> str:

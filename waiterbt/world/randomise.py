@@ -28,12 +28,13 @@ from __future__ import annotations
 
 import math
 from dataclasses import replace
+from pathlib import Path
 
 import numpy as np
 
 from waiterbt.core.errors import Diagnostic, InvalidFile
 from waiterbt.world.crowd import CrowdSpec
-from waiterbt.world.model import GuestSpec, World
+from waiterbt.world.model import GuestSpec, World, load_world
 from waiterbt.world.rooms import generated_world
 from waiterbt.world.shapes import Shape, Vec, clearance, overlap
 
@@ -47,6 +48,16 @@ THIRST_STREAM = 1
 ARRIVAL_STREAM = 2
 #: a jittered object keeps the start this clear (or as clear as it was, if that is less)
 START_CLEAR_M = 0.5
+
+
+def world_of_seed(path: str | Path, seed: int) -> World:
+    """The concrete world of ``seed`` of the world file ``path``: the one place a file's
+    world is loaded and sampled (the runner, the checks, ``plot`` and ``view`` call it).
+
+    Raises:
+        InvalidFile: the file's problems, located, or a crowd that cannot be placed.
+    """
+    return sample_world(load_world(path), seed)
 
 
 def sample_world(world: World, seed: int) -> World:
