@@ -156,27 +156,63 @@ def ran(sandbox) -> dict[str, Done]:
         ROS_AUTOMATIC_DISCOVERY_RANGE="LOCALHOST",
     )
     env.pop("WAITERBT_LOG_LEVEL", None)
+    started: dict[str, tuple[subprocess.Popen[str], float]] = {}
     out: dict[str, Done] = {}
-    for command in COMMANDS:
+
+    def start(command: str) -> None:
+        line = re.sub(r"^waiterbt ", f"{python} -m waiterbt ", as_run(command))
+        # each ROS 2 command on a domain of its own, as they run side by side
+        domain = int(env["ROS_DOMAIN_ID"]) + sum(1 for c in started if "ros2" in c)
+        proc = subprocess.Popen(
+            ["bash", "-c", line],
+            cwd=sandbox,
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            text=True,
+            env={**env, "ROS_DOMAIN_ID": str(domain)},
+            stdin=subprocess.DEVNULL,
+        )
+        started[command] = (proc, time.monotonic())
+
+    def finish(command: str) -> None:
+        proc, t0 = started.pop(command)
+        try:
+            stdout, stderr = proc.communicate(timeout=max(1.0, 120 - (time.monotonic() - t0)))
+        except subprocess.TimeoutExpired:
+            proc.kill()
+            stdout, stderr = proc.communicate()
+            raise
+        out[command] = Done(command, proc.returncode, stdout, stderr, time.monotonic() - t0)
+
+    # the commands that mostly wait on the wall clock (a device that is not there, a page
+    # or a live run paced in realtime) run beside the others, which run one after another
+    # in the README's order; each still gets 120 s and is checked alike
+    waiting = [c for c in COMMANDS if runs_aside(c)]
+    for command in waiting:
         skipped = _device_present(command) if needs_device(command) else None
         if skipped:
             out[command] = Done(command, None, skipped=skipped)
-            continue
-        line = re.sub(r"^waiterbt ", f"{python} -m waiterbt ", as_run(command))
-        start = time.monotonic()
-        done = subprocess.run(
-            ["bash", "-c", line],
-            cwd=sandbox,
-            capture_output=True,
-            text=True,
-            timeout=120,
-            env=env,
-            stdin=subprocess.DEVNULL,
-        )
-        out[command] = Done(
-            command, done.returncode, done.stdout, done.stderr, time.monotonic() - start
-        )
+        else:
+            start(command)
+    try:
+        for command in COMMANDS:
+            if command not in waiting:
+                start(command)
+                finish(command)
+        for command in list(started):
+            finish(command)
+    finally:
+        for proc, _ in started.values():
+            proc.kill()
+            proc.communicate()
     return out
+
+
+def runs_aside(command: str) -> bool:
+    """A command that waits on the wall clock and touches no file the others read: one
+    needing a device, ``waiterbt view``, a ``--live`` run."""
+    words = shlex.split(command)
+    return needs_device(command) or words[1] == "view" or "--live" in words
 
 
 def test_the_readme_block_is_found_and_read():
@@ -186,6 +222,12 @@ def test_the_readme_block_is_found_and_read():
     assert COMMANDS[0].startswith("waiterbt run missions/cocktail.yaml --seed 4")
     assert all("#" not in c for c in COMMANDS)
     assert "waiterbt schema > mission.schema.json" in COMMANDS
+
+
+def test_only_commands_that_wait_and_write_nothing_run_aside():
+    aside = [c for c in COMMANDS if runs_aside(c)]
+    assert any("view" in c for c in aside) and any("--live" in c for c in aside)
+    assert all(outputs(c) == [] for c in aside)
 
 
 def test_the_overrides_only_shorten():
