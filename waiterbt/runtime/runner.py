@@ -48,15 +48,14 @@ from waiterbt.runtime.outcome import (
     Ending,
     StallWatch,
 )
-from waiterbt.runtime.records import CsvTrace, Recorder, TickRecord
+from waiterbt.runtime.records import CsvTrace, Recorder, SummaryJson, TickRecord
 from waiterbt.runtime.stopping import STOP_TIMEOUT_S, bring_to_rest, halt
 from waiterbt.runtime.summary import summarise
-from waiterbt.runtime.trace import SummaryWriter
 from waiterbt.runtime.transitions import Transition, TransitionLog
 from waiterbt.world.events import Collision, Spill, WorldEvent
-from waiterbt.world.model import World, load_world
+from waiterbt.world.model import World
 from waiterbt.world.places import NavMap, load_map, static_map
-from waiterbt.world.randomise import sample_world
+from waiterbt.world.randomise import world_of_seed
 
 __all__ = ["EXIT_CODES", "STOP_TIMEOUT_S", "Run", "RunOptions", "RunResult", "run_mission"]
 
@@ -120,7 +119,7 @@ def _world_of(value: str | World | None, mission: Mission, seed: int) -> World |
         return value
     path = resolve_option("world", value, "world") if value else mission.world_path
     # a randomised world is sampled from the run's seed: the same seed, the same evening
-    return sample_world(load_world(path), seed) if path else None
+    return world_of_seed(path, seed) if path else None
 
 
 def _driver_name(driver: Driver, fallback: str) -> str:
@@ -187,16 +186,19 @@ class Run:
         self.driver_name = (
             options.driver if driver is None else _driver_name(driver, type(driver).__name__)
         )
+        # --trace and --summary (and RunOptions.trace, .summary) are recorders like the rest
         recorders: list[Recorder] = [CsvTrace(options.trace)] if options.trace else []
+        recorders += [SummaryJson(options.summary)] if options.summary else []
         recorders += list(options.recorders)
         self.recorders = recorders
+        #: the recorders told of each summary the run makes (``on_summary``: --summary)
+        self.summary_readers = [r for r in recorders if callable(getattr(r, "on_summary", None))]
         wants = options.keep_transitions or any(
             getattr(r, "wants_transitions", False) for r in recorders
         )
         self.transition_log = (
             TransitionLog(self.tree, keep=options.keep_transitions) if wants else None
         )
-        self.summary_out = SummaryWriter(options.summary)
         self.ticks = 0
         self.vx = array("d")
         self.vy = array("d")
@@ -431,14 +433,16 @@ class Run:
             return
         self._last_report = now
         summary = self.summary()
-        self.summary_out.write(summary)
+        for reader in self.summary_readers:
+            reader.on_summary(self, summary)  # type: ignore[attr-defined]
         if self.options.progress:
             self.options.progress(summary)
 
     def _finish(self) -> None:
         try:
             self.final_summary = self.summary()
-            self.summary_out.write(self.final_summary)
+            for reader in self.summary_readers:  # opened or not: the outcome is kept
+                reader.on_summary(self, self.final_summary)  # type: ignore[attr-defined]
         finally:
             try:
                 for recorder in self._opened:

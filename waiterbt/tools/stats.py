@@ -172,7 +172,6 @@ def _r(value: float) -> float | None:
 
 
 # --- table service (docs/serving.md#table-service) ----------------------------------------------
-#: the table-service columns of the results CSV (empty for a world without orders)
 TABLE_FIELDS = (
     "orders",
     "orders_delivered",
