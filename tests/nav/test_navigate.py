@@ -306,3 +306,25 @@ def test_a_navigate_e_stopped_at_every_start_waits_longer_each_time_then_fails(r
     assert any("navigate: stuck for 20 s" in e for e in events)
     assert 4 <= s["estops"] <= 8
     assert s["sim_time_s"] < 30
+
+
+def test_the_closing_step_at_a_place_is_a_controlled_stop_not_an_e_stop(run, tmp_path):
+    # a window seat 0.26 m (rim) from the wall behind the goal spot, and a map that has the
+    # seat 6 cm farther than it stands: on arrival the IR puts it -7 cm off and navigate backs
+    # off 7 cm towards the wall. The guard is told the short move and the place it closes on
+    # (the hold protocol), so it judges the 7 cm swept, not its 0.3 m straight ahead: no
+    # e-stop (before: an e-stop at once, then `blocked for 20 s` and FAILURE)
+    room = "room: {width: 4, height: 1.45}\nrobot: {start: [1, 0.51]}\nobjects:\n"
+    world = tmp_path / "window.yaml"
+    world.write_text(room + "  - box: {name: window seat, at: [3, 1.3], size: [1, 0.3]}\n")
+    wrong = tmp_path / "window_map.yaml"
+    wrong.write_text(room + "  - box: {name: window seat, at: [3, 1.33], size: [1, 0.24]}\n")
+    path = Path(mission(tmp_path, "navigate: {to: window seat, side: south}", world, 60))
+    path.write_text(path.read_text().replace("tree:", f"map: {wrong}\ntree:"))
+    ran = run(str(path), seed=0)
+    s = ran.summary
+    events = [e for e in ran.trace["event"] if e]
+    assert any("the IR puts window seat -" in e and "closing" in e for e in events)
+    assert s["status"] == "success" and s["estops"] == 0 and s["collisions"] == 0
+    gap = 1.15 - (0.51 + s["true_final_pose"][1]) - 0.25  # the seat's front edge to the rim
+    assert gap == pytest.approx(0.45, abs=0.03)

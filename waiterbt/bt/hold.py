@@ -23,6 +23,13 @@ it answers ``ABORTED``. ``waiterbt.nodes.base.MotionLeaf`` honours the grant for
 built-in motion node; a plug-in motion leaf derives from it, or takes a grant itself
 (``docs/api.md``).
 
+**The path swept** -- a leaf that follows a planned path shares it through its grant
+(:meth:`MotionGrant.share`, a :class:`~waiterbt.robot.corridor.SweptPath`: the polyline, and
+the named place it closes on, whose echoes it expects), and takes it back when it ends
+(:meth:`MotionGrant.withdraw`); the guard reads it (:attr:`HoldChannel.swept`) and judges
+the path the robot will sweep rather than a straight ray along the heading, and only the
+echoes it does not expect.
+
 **The clear rule** -- :class:`ClearRules`. Each guard provides its
 :class:`~waiterbt.robot.corridor.ClearRule` in ``setup`` (:meth:`GuardChannel.provide`); a
 node that chooses a way to go (``random_direction``), and the stop at the end of a run, ask
@@ -38,7 +45,7 @@ from __future__ import annotations
 from collections.abc import Iterator, Sequence
 from enum import Enum
 
-from waiterbt.robot.corridor import Blocked, ClearRule
+from waiterbt.robot.corridor import Blocked, ClearRule, SweptPath
 
 
 class HoldState(Enum):
@@ -70,12 +77,20 @@ class HoldChannel:
     for a way to open (``random_direction`` when every direction is blocked).
     """
 
-    __slots__ = ("_releases", "_state", "reason")
+    __slots__ = ("_releases", "_state", "_swept", "_swept_by", "reason")
 
     def __init__(self) -> None:
         self._state = _CLEAR
         self._releases = 0
         self.reason = ""
+        self._swept: SweptPath | None = None
+        self._swept_by: MotionGrant | None = None
+
+    @property
+    def swept(self) -> SweptPath | None:
+        """The path the moving leaf has shared (:meth:`MotionGrant.share`), or None: the
+        guard judges that path instead of a straight ray along the heading."""
+        return self._swept
 
     @property
     def state(self) -> HoldState:
@@ -145,6 +160,20 @@ class MotionGrant:
     def held(self) -> bool:
         """True while a hold is on: the leaf must not command (e.g. when it starts)."""
         return self._channel._state is not _CLEAR
+
+    def share(self, swept: SweptPath | None) -> None:
+        """Tell the guards the path this leaf now follows (None: none, e.g. waiting at rest),
+        and the named place it closes on, if any: they judge that path, the robot's sweep,
+        and leave the place's own echoes out (``waiterbt/robot/corridor.py``)."""
+        channel = self._channel
+        channel._swept = swept
+        channel._swept_by = self if swept is not None else None
+
+    def withdraw(self) -> None:
+        """Take back this leaf's shared path (the leaf ends): the guards judge the heading."""
+        channel = self._channel
+        if channel._swept_by is self:
+            channel._swept, channel._swept_by = None, None
 
     def check(self) -> HoldState:
         """What the leaf must do this tick.

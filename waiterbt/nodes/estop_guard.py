@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import math
 from typing import Any
 
 from py_trees.common import Status
@@ -10,8 +11,13 @@ from waiterbt.bt.hold import HoldState
 from waiterbt.core.errors import Diagnostics
 from waiterbt.core.params import Param, ParamMarks, Reader, describe_number
 from waiterbt.core.yamlio import MarkedList
+from waiterbt.motion.limits import stopping_distance
 from waiterbt.nodes.base import Leaf
 from waiterbt.robot.corridor import Blocked, ClearRule, as_zones
+
+#: added to the stopping distance over which the straight way ahead is judged when a leaf
+#: shares its path (m): the IR's noise and a tick's travel
+STOP_SPARE_M = 0.03
 
 
 class EstopGuard(Leaf):
@@ -179,11 +185,23 @@ class EstopGuard(Leaf):
         self.run.guard.provide(self.rule)  # random_direction draws by the same rule
 
     def why_blocked(self, vx: float, vy: float) -> Blocked | None:
-        """What blocks motion along (vx, vy) now, or None when the way is clear."""
+        """What blocks motion along (vx, vy) now, or None when the way is clear.
+
+        While a motion leaf shares the path it follows (``waiterbt/bt/hold.py``), the path
+        is judged -- what the robot will sweep -- with the echoes of a place it closes on left
+        out, and the straight way along (vx, vy) only over the stopping distance from the
+        current speed (``waiterbt/robot/corridor.py``)."""
         run = self.run
         obs = run.obs
         assert obs is not None  # the runner reads the driver before every tick
-        return self.rule.blocked(obs.ranges, run.pose(), vx, vy)
+        swept = run.guard.hold.swept
+        if swept is None:
+            return self.rule.blocked(obs.ranges, run.pose(), vx, vy)
+        e = run.engine.emergency_limits
+        speed = math.hypot(*run.motion.velocity)
+        lag = run.robot.wheels.motor_lag_s
+        stop_m = stopping_distance(speed, e.accel, e.jerk, lag) + STOP_SPARE_M if speed else 0.0
+        return self.rule.blocked(obs.ranges, run.pose(), vx, vy, swept, stop_m)
 
     def blocked(self, vx: float, vy: float) -> bool:
         return self.why_blocked(vx, vy) is not None

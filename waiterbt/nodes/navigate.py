@@ -52,6 +52,10 @@ DETOUR_WAIT_S = 3.0
 STUCK_M = 0.1
 STUCK_WAIT_S = 1.0
 STUCK_WAIT_MAX_S = 8.0
+#: closing on a named place by ``off``, an echo within ``|off|`` plus this (m) of the map's
+#: outline of it is the place's own (the IR put it there), which the guards expect and do not
+#: judge
+EXPECTED_SPARE_M = 0.05
 #: no free path, but the IR puts the robot's rim within this of ``gap`` from the place, and
 #: the belief within ``ARRIVED_BELIEF_M``: it is there (m)
 ARRIVED_M = 0.12
@@ -155,6 +159,8 @@ class Navigate(MotionLeaf):
         self.detour_since: float | None = None  # waiting for people to clear the short way
         self.aside = False  # following a step aside (hemmed in), not a path to the place
         self.expected: Any = None  # the IR ranges the map predicts (arriving by the IR)
+        #: the named place's outline in the odometry frame (shared with the guards)
+        self.place_outline: tuple[tuple[float, float], ...] | None = None
         #: where (belief), when and at which e-stop count this node last started, how many
         #: starts in a row an e-stop has cut short there, and since when (stuck among people)
         self.started: tuple[float, float] | None = None
@@ -252,6 +258,7 @@ class Navigate(MotionLeaf):
         self.planned_at = run.clock.now()
         self.aside = False
         self.closing = False  # planned afresh (after a hold, too): not the last move any more
+        self._share(None)
         if path is not None and self._wait_out_detour(planner, here, path):
             self.follower = None
             run.engine.stop("smooth")
@@ -445,10 +452,51 @@ class Navigate(MotionLeaf):
         return True
 
     def _close(self, u: tuple[float, float], off: float) -> None:
-        """Start the last short move: ``off`` metres along ``u`` (towards the place)."""
+        """Start the last short move: ``off`` metres along ``u`` (towards the place), a
+        controlled stop at the gap: the guards are told the move and the place it closes on
+        (through the grant, ``waiterbt/bt/hold.py``), so they judge the short way it sweeps
+        and leave the place's own echoes -- which the move is measured by -- out."""
         x, y = self.run.motion.position
         self.run.engine.move_to(x + off * u[0], y + off * u[1])
         self.closing = True
+        bx, by = self.run.pose()
+        end = (bx + off * u[0], by + off * u[1])
+        self._share([(bx, by), end], closing=True, expected_m=abs(off) + EXPECTED_SPARE_M)
+
+    def _share(
+        self,
+        odom: list[tuple[float, float]] | None,
+        closing: bool = False,
+        expected_m: float = 0.0,
+    ) -> None:
+        """Share the path followed now (odometry frame; None: none) with the guards."""
+        grant = self._grant
+        if grant is None:
+            return
+        if odom is None:
+            grant.withdraw()
+            return
+        from waiterbt.robot.corridor import SweptPath
+
+        outline: tuple[tuple[float, float], ...] = ()
+        place = ""
+        if closing and isinstance(self.to, str):
+            place = self.to
+            if self.place_outline is None:
+                from waiterbt.nav.planner import outline_geometry
+
+                shape = self.nav_map.place(self.to)
+                coords = list(outline_geometry(shape, 16).coords) if shape is not None else []
+                self.place_outline = tuple(
+                    self.nav_map.to_odometry((float(px), float(py))) for px, py in coords
+                )
+            outline = self.place_outline
+        grant.share(SweptPath(tuple(odom), place, outline, expected_m if outline else 0.0))
+
+    def terminate(self, new_status: Status) -> None:
+        if self._grant is not None:
+            self._grant.withdraw()
+        super().terminate(new_status)
 
     def _label(self) -> str:
         if isinstance(self.to, str):

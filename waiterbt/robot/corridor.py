@@ -15,6 +15,12 @@ box kilometres long costs what a small one does).
 :class:`ClearRule` is the one rule for "may the robot move this way": the e-stop guard
 stops the robot when it says blocked, and ``random_direction`` draws only among the
 directions it says are clear (``docs/outcomes.md``), so the two never disagree.
+
+A leaf that follows a planned path shares it (a :class:`SweptPath`, through the hold protocol
+of ``waiterbt/bt/hold.py``): the rule then judges the path the disc will actually sweep
+(:meth:`Corridor.along_path`) -- the planned curve up to where the robot stops at its end,
+not a straight ray along the current heading -- and, while the leaf closes on a named place
+it expects to see, leaves that place's own echoes out (``docs/navigation.md``).
 """
 
 from __future__ import annotations
@@ -26,6 +32,8 @@ from typing import Any
 
 from waiterbt.robot.perception import combine_ranges, sensors_near
 from waiterbt.robot.profile import RobotProfile
+
+Vec = tuple[float, float]
 
 
 class Corridor:
@@ -86,6 +94,122 @@ class Corridor:
         if facing and blind == facing:
             return math.nan, None
         return max(best, 0.0), which
+
+    def along_path(
+        self,
+        ranges: Sequence[float],
+        path: Sequence[Vec],
+        margin_m: float = 0.05,
+        expected: Sequence[Vec] = (),
+        expected_m: float = 0.0,
+    ) -> tuple[float, int | None]:
+        """Free distance (m) along the polyline ``path`` (relative to the robot's centre,
+        starting at it) before the disc of radius + ``margin_m`` first touches an echo, and
+        the sensor whose echo that is; ``inf`` when no echo is touched before the path's end
+        (the robot stops there). Echoes within ``expected_m`` of the closed polyline
+        ``expected`` (relative too: the place the robot closes on) are left out. NaN when
+        every sensor facing the first leg has no data. Echo points as in :meth:`nearest`
+        (the edges and centre of each cone); on the first leg only points ahead of the
+        centre count, as there."""
+        if len(path) < 2:
+            return math.inf, None
+        legs: list[tuple[float, float, float, float, float, float]] = []
+        s = 0.0
+        for (ax, ay), (bx, by) in zip(path, path[1:]):
+            n = math.hypot(bx - ax, by - ay)
+            if n < 1e-9:
+                continue
+            legs.append((ax, ay, (bx - ax) / n, (by - ay) / n, n, s))
+            s += n
+        if not legs:
+            return math.inf, None
+        ux0, uy0 = legs[0][2], legs[0][3]
+        hw = self.radius_m + margin_m
+        hw2 = hw * hw
+        best, which = math.inf, None
+        facing = blind = 0
+        for i, ((sx, sy, rays), r) in enumerate(zip(self.sensors, ranges)):
+            if sx * ux0 + sy * uy0 > 0.0:
+                facing += 1
+                if r != r:
+                    blind += 1
+            if r != r or r == math.inf:
+                continue
+            r = max(r, 0.0)
+            for dx, dy in rays:
+                px, py = sx + r * dx, sy + r * dy
+                if expected and _near_polyline(px, py, expected, expected_m):
+                    continue
+                for k, (ax, ay, ux, uy, n, s0) in enumerate(legs):
+                    if s0 >= best:
+                        break
+                    qx, qy = px - ax, py - ay
+                    along = qx * ux + qy * uy
+                    lateral = qx * uy - qy * ux
+                    if abs(lateral) >= hw:
+                        continue
+                    half = math.sqrt(hw2 - lateral * lateral)
+                    entry, leave = along - half, along + half
+                    if k == 0 and along <= 0.0:
+                        continue  # behind the centre at the start: the robot moves away
+                    if leave <= 0.0 or entry > n:
+                        continue
+                    reach = s0 + max(entry, 0.0)
+                    if reach < best:
+                        best, which = reach, i
+                    break
+        if facing and blind == facing:
+            return math.nan, None
+        return max(best, 0.0), which
+
+
+def _near_polyline(px: float, py: float, poly: Sequence[Vec], within_m: float) -> bool:
+    """Is the point within ``within_m`` of the closed polyline ``poly``?"""
+    w2 = within_m * within_m
+    for (ax, ay), (bx, by) in zip(poly, [*poly[1:], poly[0]]):
+        dx, dy = bx - ax, by - ay
+        n2 = dx * dx + dy * dy
+        t = 0.0 if n2 == 0.0 else max(0.0, min(1.0, ((px - ax) * dx + (py - ay) * dy) / n2))
+        ex, ey = ax + t * dx - px, ay + t * dy - py
+        if ex * ex + ey * ey <= w2:
+            return True
+    return False
+
+
+@dataclass(frozen=True)
+class SweptPath:
+    """The path a motion leaf is about to sweep, shared with the guards (``bt/hold.py``).
+
+    Attributes:
+        points: the planned polyline in the odometry frame (the robot's belief); the robot
+            stops at the last point, so nothing beyond it is swept.
+        place: the named place the leaf closes on ("" for none).
+        outline: that place's outline (odometry frame, a closed polyline): its echoes are
+            expected -- the leaf measures its stop by them -- and not judged.
+        explained_m: how far from ``outline`` an echo still counts as the place's (m).
+    """
+
+    points: tuple[Vec, ...]
+    place: str = ""
+    outline: tuple[Vec, ...] = ()
+    explained_m: float = 0.0
+
+    def ahead(self, pose: Vec) -> list[Vec]:
+        """The rest of the path from ``pose``, relative to it: the robot's centre, then the
+        vertices after the leg nearest ``pose``."""
+        pts = self.points
+        x, y = pose
+        if len(pts) < 2:
+            return [(0.0, 0.0)]
+        best, k_best = math.inf, 0
+        for k, ((ax, ay), (bx, by)) in enumerate(zip(pts, pts[1:])):
+            dx, dy = bx - ax, by - ay
+            n2 = dx * dx + dy * dy
+            t = 0.0 if n2 == 0.0 else max(0.0, min(1.0, ((x - ax) * dx + (y - ay) * dy) / n2))
+            d = math.hypot(ax + t * dx - x, ay + t * dy - y)
+            if d < best - 1e-9:
+                best, k_best = d, k
+        return [(0.0, 0.0)] + [(px - x, py - y) for px, py in pts[k_best + 1 :]]
 
 
 def box_clearance(
@@ -198,9 +322,23 @@ class ClearRule:
         self._pairs: dict[float, tuple[int, int]] = {}
 
     def blocked(
-        self, ranges: Sequence[float], pose: tuple[float, float], vx: float, vy: float
+        self,
+        ranges: Sequence[float],
+        pose: tuple[float, float],
+        vx: float,
+        vy: float,
+        swept: SweptPath | None = None,
+        stop_m: float = 0.0,
     ) -> Blocked | None:
-        """Why moving along (vx, vy) from ``pose`` is not allowed, or None when it is clear."""
+        """Why moving along (vx, vy) from ``pose`` is not allowed, or None when it is clear.
+
+        With ``swept`` (the path a leaf follows, ``sensors="corridor"`` only) the free
+        distance is measured along that path (:meth:`Corridor.along_path`) instead of the
+        straight ray along (vx, vy), and echoes of the place it closes on are left out; the
+        straight ray along (vx, vy) still counts over ``stop_m`` (the stopping distance at
+        the current speed: what the robot sweeps whatever its plan)."""
+        if swept is not None and self.sensors == "corridor":
+            return self._blocked_along(ranges, pose, vx, vy, swept, stop_m)
         if self.sensors == "heading":
             pair = self._pair(vx, vy)
             ahead = combine_ranges([ranges[i] for i in pair])
@@ -212,6 +350,37 @@ class ClearRule:
         if ahead < self.range_m:
             return Blocked(ahead, f"sensor {sensor}")
         if self.zones and self._near_a_zone(pose):
+            limit, index = self._nearest_zone(pose, vx, vy)
+            if limit < self.range_m:
+                return Blocked(limit, f"keep-out box {index}")
+        return None
+
+    def _blocked_along(
+        self,
+        ranges: Sequence[float],
+        pose: tuple[float, float],
+        vx: float,
+        vy: float,
+        swept: SweptPath,
+        stop_m: float,
+    ) -> Blocked | None:
+        x, y = pose
+        outline = [(ox - x, oy - y) for ox, oy in swept.outline]
+        explained = swept.explained_m
+        corridor, margin = self.corridor, self.margin_m
+        path = swept.ahead(pose)
+        ahead, sensor = corridor.along_path(ranges, path, margin, outline, explained)
+        if math.isnan(ahead):
+            return Blocked(math.nan, "no IR data")
+        if ahead < self.range_m:
+            return Blocked(ahead, f"sensor {sensor} on the path")
+        speed = math.hypot(vx, vy)
+        if speed > 0.0 and stop_m > 0.0:
+            ray = [(0.0, 0.0), (vx / speed * stop_m, vy / speed * stop_m)]
+            near, sensor = corridor.along_path(ranges, ray, margin, outline, explained)
+            if near < stop_m:
+                return Blocked(near, f"sensor {sensor}")
+        if self.zones and self._near_a_zone(pose) and speed > 0.0:
             limit, index = self._nearest_zone(pose, vx, vy)
             if limit < self.range_m:
                 return Blocked(limit, f"keep-out box {index}")
