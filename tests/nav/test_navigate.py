@@ -328,3 +328,40 @@ def test_the_closing_step_at_a_place_is_a_controlled_stop_not_an_e_stop(run, tmp
     assert s["status"] == "success" and s["estops"] == 0 and s["collisions"] == 0
     gap = 1.15 - (0.51 + s["true_final_pose"][1]) - 0.25  # the seat's front edge to the rim
     assert gap == pytest.approx(0.45, abs=0.03)
+
+
+DOORWAY = """\
+room: {width: 6, height: 4}
+robot: {start: [1, 3.2]}
+objects:
+  - wall: {name: divider 1, from: [3, 0], to: [3, 1.5]}
+  - wall: {name: divider 2, from: [3, 2.5], to: [3, 4]}
+  - table: {name: t1, at: [4.0, 1.0], radius: 0.4}
+"""
+
+
+def test_a_corner_past_a_doorway_close_by_a_table_does_not_e_stop(run, tmp_path):
+    # through a 1.0 m doorway and round a table just past it: the planned path passes the
+    # table at about the clearance (0.15 m, rim to rim). The guard judges the path the
+    # robot will sweep (shared by navigate through the hold protocol), not a straight ray
+    # along its heading; before, the guard stopped the robot in open space by the corner
+    # (1 e-stop, `blocked for 20 s`, FAILURE after 38 s)
+    world = tmp_path / "doorway.yaml"
+    world.write_text(DOORWAY)
+    from waiterbt.robot.profile import load_robot
+
+    robot = load_robot(None)
+    nav_map = NavMap(load_world(world))
+    path = PathPlanner(nav_map.world, robot.radius_m + 0.15).plan((1.0, 3.2), (5.0, 0.5))
+    assert path is not None and len(path) >= 3
+    table = next(o for o in nav_map.world.objects if getattr(o, "name", "") == "t1")
+    rim = min(
+        clearance(table, (a[0] + (b[0] - a[0]) * k / 100, a[1] + (b[1] - a[1]) * k / 100))
+        for a, b in zip(path, path[1:])
+        for k in range(101)
+    )
+    assert 0.25 + 0.15 - 0.03 - 1e-6 <= rim <= 0.25 + 0.2  # centre to the table's rim
+    ran = run(mission(tmp_path, "navigate: {to: [5.0, 0.5]}", world, 120), seed=0)
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    assert s["estops"] == 0

@@ -30,6 +30,9 @@ from waiterbt.world.shapes import Shape, Vec
 
 #: segments per quarter circle of a grown corner or table
 QUAD_SEGS = 4
+#: ``navigate``'s simplified paths may pass this much nearer than ``inflate_m`` (m): enough
+#: to skip every other vertex of a grown polygon (a chord over two of its 16 sides dips 2.3 cm)
+SHORTCUT_M = 0.03
 #: a point this close to the free space's outline still counts as inside (m)
 TOLERANCE_M = 1e-6
 
@@ -79,12 +82,24 @@ def free_space(
 
 
 class PathPlanner:
-    """Shortest collision-free paths in ``world`` for a disc of ``inflate_m`` (m)."""
+    """Shortest collision-free paths in ``world`` for a disc of ``inflate_m`` (m).
 
-    def __init__(self, world: World, inflate_m: float, extra: Iterable[tuple[Vec, float]] = ()):
+    With ``shortcut_m`` the paths are simplified (:meth:`simplify`): a chord may skip
+    vertices while it keeps ``inflate_m - shortcut_m``."""
+
+    def __init__(
+        self,
+        world: World,
+        inflate_m: float,
+        extra: Iterable[tuple[Vec, float]] = (),
+        shortcut_m: float = 0.0,
+    ):
         self.world = world
         self.inflate_m = inflate_m
-        self.free = free_space(world, inflate_m, extra)
+        self.shortcut_m = shortcut_m
+        self.extra = tuple(extra)
+        self.free = free_space(world, inflate_m, self.extra)
+        self._relaxed: shapely.Geometry | None = None
         self._covering = self.free.buffer(TOLERANCE_M)
         shapely.prepare(self._covering)
         self.vertices = self._outline_vertices()
@@ -136,7 +151,29 @@ class PathPlanner:
             xy = [g.nodes[n]["xy"] for n in nodes[1:]]
         finally:
             g.remove_nodes_from(["a", "b"])
-        return _dedupe(path_start + xy)
+        return self.simplify(_dedupe(path_start + xy))
+
+    def simplify(self, path: list[Vec]) -> list[Vec]:
+        """The path with the vertices a chord may skip while it keeps ``inflate_m`` less
+        ``shortcut_m`` from everything: the grown polygons' dense vertices round a wall's
+        end or a table (legs of 16 cm) become a few longer legs, which the follower takes as
+        a few wider turns instead of many tiny ones it overshoots. Nothing to do without
+        ``shortcut_m``."""
+        if len(path) < 3 or self.shortcut_m <= 0.0:
+            return path
+        if self._relaxed is None:
+            relaxed = free_space(self.world, self.inflate_m - self.shortcut_m, self.extra)
+            self._relaxed = relaxed.buffer(TOLERANCE_M)
+            shapely.prepare(self._relaxed)
+        out = [path[0]]
+        i = 0
+        while i < len(path) - 1:
+            j = len(path) - 1
+            while j > i + 1 and not self._relaxed.covers(LineString([path[i], path[j]])):
+                j -= 1
+            out.append(path[j])
+            i = j
+        return out
 
     # --- the graph --------------------------------------------------------------------------
     def _outline_vertices(self) -> list[Vec]:

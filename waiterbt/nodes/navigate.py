@@ -174,17 +174,28 @@ class Navigate(MotionLeaf):
         if self.planner is None:
             require()
             from waiterbt.nav.people import map_outlines
-            from waiterbt.nav.planner import PathPlanner
+            from waiterbt.nav.planner import SHORTCUT_M, PathPlanner
 
-            inflate = self.run.robot.radius_m + self.clearance_m
-            self.planner = PathPlanner(self.nav_map.world, inflate)
+            inflate = self.run.robot.radius_m + self.planning_clearance()
+            self.planner = PathPlanner(self.nav_map.world, inflate, shortcut_m=SHORTCUT_M)
             self.outlines = map_outlines(self.nav_map)
         return self.planner
+
+    def planning_clearance(self) -> float:
+        """The clearance the planner keeps (m): ``clearance``, and never less than the widest
+        corridor margin of the run's guards plus ``corner_cut`` and the simplified path's
+        shortcut (``SHORTCUT_M``) -- so nothing of the map lies where a guard judging the
+        path would stop for it, even at a cut corner
+        (``docs/navigation.md#the-guard-and-the-planner-share-the-path``)."""
+        margins = [r.margin_m for r in self.run.guard.clear_rules() if r.sensors == "corridor"]
+        from waiterbt.nav.planner import SHORTCUT_M
+
+        return max([self.clearance_m] + [m + self.corner_cut_m + SHORTCUT_M for m in margins])
 
     def _planner(self) -> PathPlanner:
         """The map's planner; one that also keeps off the people seen now, if any."""
         from waiterbt.nav.people import PERSON_RADIUS_M, unexplained_echoes
-        from waiterbt.nav.planner import PathPlanner
+        from waiterbt.nav.planner import SHORTCUT_M, PathPlanner
 
         static = self.planner_static()
         run = self.run
@@ -199,7 +210,7 @@ class Navigate(MotionLeaf):
             return static
         # someone the map does not know is near: plan round them this time
         extra = [(p, PERSON_RADIUS_M) for p in people]
-        return PathPlanner(self.nav_map.world, static.inflate_m, extra)
+        return PathPlanner(self.nav_map.world, static.inflate_m, extra, SHORTCUT_M)
 
     def initialise(self) -> None:
         self.held_since = None
@@ -302,6 +313,7 @@ class Navigate(MotionLeaf):
             cache=self.turns,
             lag_s=run.robot.wheels.motor_lag_s,
         )
+        self._share(odom)  # the guards judge this path, the robot's sweep, not a straight ray
 
     def update(self) -> Status:
         run = self.run

@@ -35,6 +35,10 @@ from waiterbt.robot.profile import RobotProfile
 
 Vec = tuple[float, float]
 
+#: a robot whose velocity is more than 45 degrees off the way to the next vertex of the path
+#: it shares is off that path: the straight way ahead is judged over the whole range too
+AGREE_COS = math.cos(math.radians(45.0))
+
 
 class Corridor:
     """The IR array's geometry, precomputed for :meth:`clearance`."""
@@ -376,9 +380,17 @@ class ClearRule:
             return Blocked(ahead, f"sensor {sensor} on the path")
         speed = math.hypot(vx, vy)
         if speed > 0.0 and stop_m > 0.0:
-            ray = [(0.0, 0.0), (vx / speed * stop_m, vy / speed * stop_m)]
+            # the robot's own way: over the stopping distance whatever the plan, and over the
+            # whole range when it does not head along the path (it is off it)
+            reach = stop_m
+            if len(path) > 1:
+                px, py = path[1]
+                n = math.hypot(px, py)
+                if n > 1e-9 and (px * vx + py * vy) / (n * speed) < AGREE_COS:
+                    reach = max(stop_m, self.range_m)
+            ray = [(0.0, 0.0), (vx / speed * reach, vy / speed * reach)]
             near, sensor = corridor.along_path(ranges, ray, margin, outline, explained)
-            if near < stop_m:
+            if near < reach:
                 return Blocked(near, f"sensor {sensor}")
         if self.zones and self._near_a_zone(pose) and speed > 0.0:
             limit, index = self._nearest_zone(pose, vx, vy)
