@@ -20,7 +20,7 @@ tree:
             range: 0.3
             keep_out: [[[5.35, -0.55], [5.85, -0.05]]]  # the speaker
         - sequence:
-            - random_direction: {samples: 3, clear_range: 0.8}
+            - random_direction: {samples: 3, clear_range: 0.8, hemmed_in: clearest}
             - accelerate
             - cruise: {dock_range: 0.8, dock_radius: 0.2}
             - dock

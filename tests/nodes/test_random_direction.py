@@ -99,3 +99,54 @@ def test_a_direction_the_guard_blocks_is_never_drawn(run, tmp_path):
     assert "direction 7" not in drawn and "direction 1" not in drawn
     assert "direction 2" not in drawn
     assert {"direction 8", "direction 5", "direction 6"} <= drawn  # away from the guest
+
+
+POCKET = """\
+world: pocket
+room: {width: 3, height: 3}
+robot: {start: [0.5, 0.5]}
+objects:
+  - box: {name: east, at: [1.5, 0.45], size: [0.3, 0.9]}
+  - box: {name: north, at: [0.45, 1.5], size: [0.9, 0.3]}
+"""
+
+POCKET_ROAM = """\
+mission: pocket
+duration: 150
+limits: {{speed: 0.1, accel: 0.1, jerk: 0.1, emergency: {{accel: 1.0, jerk: 5.0}}}}
+world: {world}
+tree:
+  repeat:
+    child:
+      selector:
+        - estop_guard: {{range: 0.3}}
+        - sequence:
+            - random_direction: {{samples: 3, clear_range: 0.8{extra}}}
+            - accelerate
+            - cruise: {{dock_range: 0.8, dock_radius: 0.2}}
+            - dock
+            - serve: {{seconds: 10}}
+"""
+
+
+def test_a_roam_hemmed_in_a_corner_takes_the_clearest_way_out(run, tmp_path):
+    # the robot starts in a corner between two boxes 0.6 m off: no direction is clear beyond
+    # clear_range (0.8 m; the best 0.66 m). With the default it draws for ever and the run
+    # ends `held` after 60 s (as on 0bdaa24, where there was nothing else); with
+    # `hemmed_in: clearest` it takes the clearest way the guard allows, never straight back,
+    # and leaves the pocket
+    world = tmp_path / "pocket.yaml"
+    world.write_text(POCKET)
+    held = run(POCKET_ROAM.format(world=world, extra=""), seed=0)
+    assert held.summary["status"] == "held"
+    ran = run(POCKET_ROAM.format(world=world, extra=", hemmed_in: clearest"), seed=0)
+    s = ran.summary
+    assert s["status"] == "completed" and s["collisions"] == 0
+    events = [e for row in ran.trace["event"] for e in row.split(";") if e]
+    assert any(e.startswith("random_direction: hemmed in: the clearest way") for e in events)
+    out = [
+        (float(x), float(y))
+        for x, y in zip(ran.trace["true_x"], ran.trace["true_y"])
+        if float(x) > 0.6 and float(y) > 0.6  # past both boxes' inner corners (odometry)
+    ]
+    assert out  # out of the pocket

@@ -12,6 +12,12 @@ from waiterbt.core.params import Param
 from waiterbt.nodes.base import Leaf
 from waiterbt.nodes.run_context import MissionContext
 
+#: with ``hemmed_in: clearest``, this many blocked draws in a row (about eight of the eight
+#: directions' worth) make the robot hemmed in: it takes the clearest way out
+HEMMED_DRAWS = 8
+#: ... if that way is clear beyond the guards' range by this much (m)
+CLEAREST_SPARE_M = 0.15
+
 
 class RandomDirection(Leaf):
     """Start of the cocktail loop: choose a free direction at random.
@@ -31,7 +37,13 @@ class RandomDirection(Leaf):
     (``fallback: forward``, the report's behaviour: it then relied on the e-stop). With
     ``max_draws: 0`` (the default) it keeps drawing while everything is blocked -- a waiter
     hemmed in by guests waits for a way to open; otherwise FAILURE after ``max_draws``
-    blocked draws.
+    blocked draws. With ``hemmed_in: clearest`` (on in ``missions/cocktail.yaml``), after 8
+    blocked draws in a row it takes the clearest of the eight directions the guards allow
+    instead -- the longest free distance along the guards' corridor, never straight back the
+    way the last such choice went unless nothing else is clear -- if that is more than the
+    guards' range plus 0.15 m (trace: ``random_direction: hemmed in: the clearest way
+    0.52 m``): the short moves that follow take the robot out of the pocket
+    (``docs/navigation.md#a-roam-never-hemmed-in``).
 
     With an ``estop_guard`` in the tree, a direction is drawn only among those the guard
     would let the robot take (its :class:`~waiterbt.robot.corridor.ClearRule`, the same rule
@@ -73,6 +85,13 @@ class RandomDirection(Leaf):
             doc="on a blocked draw: draw again, or go forward (the report)",
         ),
         Param("max_draws", "int", default=0, min=0, doc="blocked draws before FAILURE (0: never)"),
+        Param(
+            "hemmed_in",
+            "choice",
+            default="wait",
+            choices=("wait", "clearest"),
+            doc="nothing clear beyond clear_range: keep drawing, or take the clearest way out",
+        ),
     )
 
     def __init__(
@@ -84,6 +103,7 @@ class RandomDirection(Leaf):
         sensors: str,
         fallback: str,
         max_draws: int,
+        hemmed_in: str = "wait",
     ):
         super().__init__(name)
         self.warmup_ticks = warmup
@@ -92,6 +112,8 @@ class RandomDirection(Leaf):
         self.sensors = sensors
         self.fallback = fallback
         self.max_draws = max_draws
+        self.hemmed_in_mode = hemmed_in
+        self.last_way: int | None = None  # the last way out chosen when hemmed in
         self.warmup_left = warmup
         self.drawn = 0  # the direction being sampled, 1..8
         self.readings: list[float] = []
@@ -171,6 +193,13 @@ class RandomDirection(Leaf):
         if self.max_draws and self.blocked_draws >= self.max_draws:
             self.feedback_message = f"{self.blocked_draws} draws, every one blocked"
             return Status.FAILURE
+        if self.hemmed_in_mode == "clearest" and self.blocked_draws >= HEMMED_DRAWS:
+            way = self._clearest()
+            if way is not None:  # hemmed in: the clearest way out beyond the guard's range
+                n, r = way
+                self.last_way = n
+                self.run.emit(f"random_direction: hemmed in: the clearest way {r:.2f} m")
+                return self._choose(n)
         self._draw()
         if not self.hemmed_in:  # say why it waits (the runner's held outcome names it)
             self.run.guard.hold.explain(
@@ -178,6 +207,43 @@ class RandomDirection(Leaf):
                 f" {self.clear_range_m:g} m (the best {self.best_m:.2f} m)"
             )
         return Status.RUNNING
+
+    def _clearest(self) -> tuple[int, float] | None:
+        """The direction with the longest free distance now (along the guards' corridor: the
+        disc's swept path, where a gap between two tables is seen as one; without a guard,
+        its range) among those the guards allow, if that is more than the guards' range
+        plus ``CLEAREST_SPARE_M`` (room to move and brake before the guard would stop the
+        robot), not back the way the last such choice went if another will do; None
+        otherwise."""
+        floor = max((rule.range_m for rule in self.clear), default=0.0) + CLEAREST_SPARE_M
+        obs = self.run.obs
+        best: tuple[int, float] | None = None
+        back: tuple[int, float] | None = None
+        for n in range(1, 9):
+            if self.clear and obs is not None:  # the free distance the guards' corridors see
+                ux, uy = self.run.unit_vector(n)
+                r = min(
+                    rule.corridor.clearance(obs.ranges, ux, uy, rule.margin_m)
+                    for rule in self.clear
+                )
+            else:
+                r = self.run.range_for_direction(n, self.sensors == "report")
+            if r == r and r > floor and (best is None or r > best[1]) and self._allowed(n):
+                if self._back(n):
+                    back = (n, r) if back is None or r > back[1] else back
+                else:
+                    best = (n, r)
+        return best if best is not None else back
+
+    def _back(self, n: int) -> bool:
+        """Would direction ``n`` go back the way the last hemmed-in choice came (more than
+        90 degrees off it)? Chosen only when nothing else is, so a pocket is left, not paced."""
+        last = self.last_way
+        if last is None:
+            return False
+        ux, uy = self.run.unit_vector(n)
+        lx, ly = self.run.unit_vector(last)
+        return ux * lx + uy * ly < -1e-9
 
     def _choose(self, n: int) -> Status:
         self.run.guard.hold.withdraw("random_direction")
