@@ -365,3 +365,22 @@ def test_a_corner_past_a_doorway_close_by_a_table_does_not_e_stop(run, tmp_path)
     s = ran.summary
     assert s["status"] == "success" and s["collisions"] == 0
     assert s["estops"] == 0
+
+
+def test_held_by_a_guest_in_the_way_navigate_offers_the_guard_a_way_round(run, tmp_path):
+    # a guest steps into the straight way 3 s after the start: the resume-mode guard stops
+    # the robot and holds it. After 3 s held, navigate plans round the echo the map does not
+    # explain and shares that path; the guard, judging the shared path, releases, and the
+    # robot goes round. Before, the hold lasted until `blocked for 20 s` and FAILURE (23.9 s)
+    world = tmp_path / "held.yaml"
+    world.write_text(
+        "room: {width: 6, height: 3}\nrobot: {start: [0.6, 1.5]}\n"
+        "guests:\n  - stand: {at: [2.2, 1.5], arrive: 3 s}\n"
+    )
+    ran = run(mission(tmp_path, "navigate: {to: [5.0, 1.5]}", world, 60), seed=0)
+    s = ran.summary
+    events = [e for row in ran.trace["event"] for e in row.split(";") if e]
+    assert "navigate: held: a way round to (5 1.5)" in events
+    assert s["status"] == "success" and s["collisions"] == 0
+    assert s["estops"] == 1 and s["sim_time_s"] < 40.0
+    assert not any("blocked for" in e for e in events)

@@ -56,6 +56,9 @@ STUCK_WAIT_MAX_S = 8.0
 #: outline of it is the place's own (the IR put it there), which the guards expect and do not
 #: judge
 EXPECTED_SPARE_M = 0.05
+#: held by a guard this long (s), navigate plans round the people seen and offers the guard
+#: that way (docs/navigation.md#the-guard-and-the-planner-share-the-path)
+HELD_REPLAN_S = 3.0
 #: no free path, but the IR puts the robot's rim within this of ``gap`` from the place, and
 #: the belief within ``ARRIVED_BELIEF_M``: it is there (m)
 ARRIVED_M = 0.12
@@ -153,6 +156,7 @@ class Navigate(MotionLeaf):
         self.turns: dict = {}  # corner speeds, kept between paths
         self.follower: PathFollower | None = None
         self.held_since: float | None = None
+        self.offered = False  # a way round the people has been offered in this hold
         self.no_path_since: float | None = None  # waiting for a way on since (mission s)
         self.planned_at = 0.0
         self.closing = False  # the last, IR-measured short move (or stop) at a named place
@@ -321,7 +325,11 @@ class Navigate(MotionLeaf):
             now = run.clock.now()
             if self.held_since is None:
                 self.held_since = now
-            elif now - self.held_since >= self.blocked_timeout_s - 1e-9:
+                self.offered = False
+            elif not self.offered and now - self.held_since >= HELD_REPLAN_S - 1e-9:
+                self.offered = True
+                self._offer_way_round()
+            if now - self.held_since >= self.blocked_timeout_s - 1e-9:
                 run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
                 self.feedback_message = "blocked"
                 return Status.FAILURE
@@ -356,6 +364,33 @@ class Navigate(MotionLeaf):
                 return Status.RUNNING
             return Status.SUCCESS if not self._close_by_ir() else Status.RUNNING
         return Status.RUNNING
+
+    def _offer_way_round(self) -> None:
+        """Held by a guard (someone stands in the way): plan round the people seen now -- the
+        echoes the map does not explain, as temporary obstacles -- and, if a path starts
+        clear, share it through the grant. The guard judges the shared path when it decides
+        to release (``waiterbt/bt/hold.py``), so a way round the person lets it resume, and
+        the leaf, released, plans that way (trace: ``navigate: held: a way round``)."""
+        from waiterbt.nav.goals import goal_candidates
+        from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
+
+        run = self.run
+        if run.obs is None or self.corridor is None:
+            return
+        planner = self._planner()
+        if planner is self.planner_static():
+            return  # nobody the map does not know: nothing to plan round
+        nav_map = self.nav_map
+        here = nav_map.to_map(run.pose())
+        goals = goal_candidates(nav_map, planner, self.to, self.side, here, self.gap_m, run.robot)
+        for goal in goals[:TRIES]:
+            path = planner.plan(here, goal)
+            if path is not None and first_leg_clear(
+                self.corridor, run.obs.ranges, path, CLEAR_START_M
+            ):
+                run.emit(f"navigate: held: a way round to {self._label()}")
+                self._share([nav_map.to_odometry(p) for p in path])
+                return
 
     def _wait_out_detour(
         self, planner: PathPlanner, here: tuple[float, float], path: list[tuple[float, float]]
