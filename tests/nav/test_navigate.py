@@ -306,3 +306,81 @@ def test_a_navigate_e_stopped_at_every_start_waits_longer_each_time_then_fails(r
     assert any("navigate: stuck for 20 s" in e for e in events)
     assert 4 <= s["estops"] <= 8
     assert s["sim_time_s"] < 30
+
+
+def test_the_closing_step_at_a_place_is_a_controlled_stop_not_an_e_stop(run, tmp_path):
+    # a window seat 0.26 m (rim) from the wall behind the goal spot, and a map that has the
+    # seat 6 cm farther than it stands: on arrival the IR puts it -7 cm off and navigate backs
+    # off 7 cm towards the wall. The guard is told the short move and the place it closes on
+    # (the hold protocol), so it judges the 7 cm swept, not its 0.3 m straight ahead: no
+    # e-stop (before: an e-stop at once, then `blocked for 20 s` and FAILURE)
+    room = "room: {width: 4, height: 1.45}\nrobot: {start: [1, 0.51]}\nobjects:\n"
+    world = tmp_path / "window.yaml"
+    world.write_text(room + "  - box: {name: window seat, at: [3, 1.3], size: [1, 0.3]}\n")
+    wrong = tmp_path / "window_map.yaml"
+    wrong.write_text(room + "  - box: {name: window seat, at: [3, 1.33], size: [1, 0.24]}\n")
+    path = Path(mission(tmp_path, "navigate: {to: window seat, side: south}", world, 60))
+    path.write_text(path.read_text().replace("tree:", f"map: {wrong}\ntree:"))
+    ran = run(str(path), seed=0)
+    s = ran.summary
+    events = [e for e in ran.trace["event"] if e]
+    assert any("the IR puts window seat -" in e and "closing" in e for e in events)
+    assert s["status"] == "success" and s["estops"] == 0 and s["collisions"] == 0
+    gap = 1.15 - (0.51 + s["true_final_pose"][1]) - 0.25  # the seat's front edge to the rim
+    assert gap == pytest.approx(0.45, abs=0.03)
+
+
+DOORWAY = """\
+room: {width: 6, height: 4}
+robot: {start: [1, 3.2]}
+objects:
+  - wall: {name: divider 1, from: [3, 0], to: [3, 1.5]}
+  - wall: {name: divider 2, from: [3, 2.5], to: [3, 4]}
+  - table: {name: t1, at: [4.0, 1.0], radius: 0.4}
+"""
+
+
+def test_a_corner_past_a_doorway_close_by_a_table_does_not_e_stop(run, tmp_path):
+    # through a 1.0 m doorway and round a table just past it: the planned path passes the
+    # table at about the clearance (0.15 m, rim to rim). The guard judges the path the
+    # robot will sweep (shared by navigate through the hold protocol), not a straight ray
+    # along its heading; before, the guard stopped the robot in open space by the corner
+    # (1 e-stop, `blocked for 20 s`, FAILURE after 38 s)
+    world = tmp_path / "doorway.yaml"
+    world.write_text(DOORWAY)
+    from waiterbt.robot.profile import load_robot
+
+    robot = load_robot(None)
+    nav_map = NavMap(load_world(world))
+    path = PathPlanner(nav_map.world, robot.radius_m + 0.15).plan((1.0, 3.2), (5.0, 0.5))
+    assert path is not None and len(path) >= 3
+    table = next(o for o in nav_map.world.objects if getattr(o, "name", "") == "t1")
+    rim = min(
+        clearance(table, (a[0] + (b[0] - a[0]) * k / 100, a[1] + (b[1] - a[1]) * k / 100))
+        for a, b in zip(path, path[1:])
+        for k in range(101)
+    )
+    assert 0.25 + 0.15 - 0.03 - 1e-6 <= rim <= 0.25 + 0.2  # centre to the table's rim
+    ran = run(mission(tmp_path, "navigate: {to: [5.0, 0.5]}", world, 120), seed=0)
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0
+    assert s["estops"] == 0
+
+
+def test_held_by_a_guest_in_the_way_navigate_offers_the_guard_a_way_round(run, tmp_path):
+    # a guest steps into the straight way 3 s after the start: the resume-mode guard stops
+    # the robot and holds it. After 3 s held, navigate plans round the echo the map does not
+    # explain and shares that path; the guard, judging the shared path, releases, and the
+    # robot goes round. Before, the hold lasted until `blocked for 20 s` and FAILURE (23.9 s)
+    world = tmp_path / "held.yaml"
+    world.write_text(
+        "room: {width: 6, height: 3}\nrobot: {start: [0.6, 1.5]}\n"
+        "guests:\n  - stand: {at: [2.2, 1.5], arrive: 3 s}\n"
+    )
+    ran = run(mission(tmp_path, "navigate: {to: [5.0, 1.5]}", world, 60), seed=0)
+    s = ran.summary
+    events = [e for row in ran.trace["event"] for e in row.split(";") if e]
+    assert "navigate: held: a way round to (5 1.5)" in events
+    assert s["status"] == "success" and s["collisions"] == 0
+    assert s["estops"] == 1 and s["sim_time_s"] < 40.0
+    assert not any("blocked for" in e for e in events)

@@ -52,6 +52,13 @@ DETOUR_WAIT_S = 3.0
 STUCK_M = 0.1
 STUCK_WAIT_S = 1.0
 STUCK_WAIT_MAX_S = 8.0
+#: closing on a named place by ``off``, an echo within ``|off|`` plus this (m) of the map's
+#: outline of it is the place's own (the IR put it there), which the guards expect and do not
+#: judge
+EXPECTED_SPARE_M = 0.05
+#: held by a guard this long (s), navigate plans round the people seen and offers the guard
+#: that way (docs/navigation.md#the-guard-and-the-planner-share-the-path)
+HELD_REPLAN_S = 3.0
 #: no free path, but the IR puts the robot's rim within this of ``gap`` from the place, and
 #: the belief within ``ARRIVED_BELIEF_M``: it is there (m)
 ARRIVED_M = 0.12
@@ -149,12 +156,15 @@ class Navigate(MotionLeaf):
         self.turns: dict = {}  # corner speeds, kept between paths
         self.follower: PathFollower | None = None
         self.held_since: float | None = None
+        self.offered = False  # a way round the people has been offered in this hold
         self.no_path_since: float | None = None  # waiting for a way on since (mission s)
         self.planned_at = 0.0
         self.closing = False  # the last, IR-measured short move (or stop) at a named place
         self.detour_since: float | None = None  # waiting for people to clear the short way
         self.aside = False  # following a step aside (hemmed in), not a path to the place
         self.expected: Any = None  # the IR ranges the map predicts (arriving by the IR)
+        #: the named place's outline in the odometry frame (shared with the guards)
+        self.place_outline: tuple[tuple[float, float], ...] | None = None
         #: where (belief), when and at which e-stop count this node last started, how many
         #: starts in a row an e-stop has cut short there, and since when (stuck among people)
         self.started: tuple[float, float] | None = None
@@ -168,17 +178,28 @@ class Navigate(MotionLeaf):
         if self.planner is None:
             require()
             from waiterbt.nav.people import map_outlines
-            from waiterbt.nav.planner import PathPlanner
+            from waiterbt.nav.planner import SHORTCUT_M, PathPlanner
 
-            inflate = self.run.robot.radius_m + self.clearance_m
-            self.planner = PathPlanner(self.nav_map.world, inflate)
+            inflate = self.run.robot.radius_m + self.planning_clearance()
+            self.planner = PathPlanner(self.nav_map.world, inflate, shortcut_m=SHORTCUT_M)
             self.outlines = map_outlines(self.nav_map)
         return self.planner
+
+    def planning_clearance(self) -> float:
+        """The clearance the planner keeps (m): ``clearance``, and never less than the widest
+        corridor margin of the run's guards plus ``corner_cut`` and the simplified path's
+        shortcut (``SHORTCUT_M``) -- so nothing of the map lies where a guard judging the
+        path would stop for it, even at a cut corner
+        (``docs/navigation.md#the-guard-and-the-planner-share-the-path``)."""
+        margins = [r.margin_m for r in self.run.guard.clear_rules() if r.sensors == "corridor"]
+        from waiterbt.nav.planner import SHORTCUT_M
+
+        return max([self.clearance_m] + [m + self.corner_cut_m + SHORTCUT_M for m in margins])
 
     def _planner(self) -> PathPlanner:
         """The map's planner; one that also keeps off the people seen now, if any."""
         from waiterbt.nav.people import PERSON_RADIUS_M, unexplained_echoes
-        from waiterbt.nav.planner import PathPlanner
+        from waiterbt.nav.planner import SHORTCUT_M, PathPlanner
 
         static = self.planner_static()
         run = self.run
@@ -193,7 +214,7 @@ class Navigate(MotionLeaf):
             return static
         # someone the map does not know is near: plan round them this time
         extra = [(p, PERSON_RADIUS_M) for p in people]
-        return PathPlanner(self.nav_map.world, static.inflate_m, extra)
+        return PathPlanner(self.nav_map.world, static.inflate_m, extra, SHORTCUT_M)
 
     def initialise(self) -> None:
         self.held_since = None
@@ -252,6 +273,7 @@ class Navigate(MotionLeaf):
         self.planned_at = run.clock.now()
         self.aside = False
         self.closing = False  # planned afresh (after a hold, too): not the last move any more
+        self._share(None)
         if path is not None and self._wait_out_detour(planner, here, path):
             self.follower = None
             run.engine.stop("smooth")
@@ -295,6 +317,7 @@ class Navigate(MotionLeaf):
             cache=self.turns,
             lag_s=run.robot.wheels.motor_lag_s,
         )
+        self._share(odom)  # the guards judge this path, the robot's sweep, not a straight ray
 
     def update(self) -> Status:
         run = self.run
@@ -302,7 +325,11 @@ class Navigate(MotionLeaf):
             now = run.clock.now()
             if self.held_since is None:
                 self.held_since = now
-            elif now - self.held_since >= self.blocked_timeout_s - 1e-9:
+                self.offered = False
+            elif not self.offered and now - self.held_since >= HELD_REPLAN_S - 1e-9:
+                self.offered = True
+                self._offer_way_round()
+            if now - self.held_since >= self.blocked_timeout_s - 1e-9:
                 run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
                 self.feedback_message = "blocked"
                 return Status.FAILURE
@@ -337,6 +364,33 @@ class Navigate(MotionLeaf):
                 return Status.RUNNING
             return Status.SUCCESS if not self._close_by_ir() else Status.RUNNING
         return Status.RUNNING
+
+    def _offer_way_round(self) -> None:
+        """Held by a guard (someone stands in the way): plan round the people seen now -- the
+        echoes the map does not explain, as temporary obstacles -- and, if a path starts
+        clear, share it through the grant. The guard judges the shared path when it decides
+        to release (``waiterbt/bt/hold.py``), so a way round the person lets it resume, and
+        the leaf, released, plans that way (trace: ``navigate: held: a way round``)."""
+        from waiterbt.nav.goals import goal_candidates
+        from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
+
+        run = self.run
+        if run.obs is None or self.corridor is None:
+            return
+        planner = self._planner()
+        if planner is self.planner_static():
+            return  # nobody the map does not know: nothing to plan round
+        nav_map = self.nav_map
+        here = nav_map.to_map(run.pose())
+        goals = goal_candidates(nav_map, planner, self.to, self.side, here, self.gap_m, run.robot)
+        for goal in goals[:TRIES]:
+            path = planner.plan(here, goal)
+            if path is not None and first_leg_clear(
+                self.corridor, run.obs.ranges, path, CLEAR_START_M
+            ):
+                run.emit(f"navigate: held: a way round to {self._label()}")
+                self._share([nav_map.to_odometry(p) for p in path])
+                return
 
     def _wait_out_detour(
         self, planner: PathPlanner, here: tuple[float, float], path: list[tuple[float, float]]
@@ -445,10 +499,51 @@ class Navigate(MotionLeaf):
         return True
 
     def _close(self, u: tuple[float, float], off: float) -> None:
-        """Start the last short move: ``off`` metres along ``u`` (towards the place)."""
+        """Start the last short move: ``off`` metres along ``u`` (towards the place), a
+        controlled stop at the gap: the guards are told the move and the place it closes on
+        (through the grant, ``waiterbt/bt/hold.py``), so they judge the short way it sweeps
+        and leave the place's own echoes -- which the move is measured by -- out."""
         x, y = self.run.motion.position
         self.run.engine.move_to(x + off * u[0], y + off * u[1])
         self.closing = True
+        bx, by = self.run.pose()
+        end = (bx + off * u[0], by + off * u[1])
+        self._share([(bx, by), end], closing=True, expected_m=abs(off) + EXPECTED_SPARE_M)
+
+    def _share(
+        self,
+        odom: list[tuple[float, float]] | None,
+        closing: bool = False,
+        expected_m: float = 0.0,
+    ) -> None:
+        """Share the path followed now (odometry frame; None: none) with the guards."""
+        grant = self._grant
+        if grant is None:
+            return
+        if odom is None:
+            grant.withdraw()
+            return
+        from waiterbt.robot.corridor import SweptPath
+
+        outline: tuple[tuple[float, float], ...] = ()
+        place = ""
+        if closing and isinstance(self.to, str):
+            place = self.to
+            if self.place_outline is None:
+                from waiterbt.nav.planner import outline_geometry
+
+                shape = self.nav_map.place(self.to)
+                coords = list(outline_geometry(shape, 16).coords) if shape is not None else []
+                self.place_outline = tuple(
+                    self.nav_map.to_odometry((float(px), float(py))) for px, py in coords
+                )
+            outline = self.place_outline
+        grant.share(SweptPath(tuple(odom), place, outline, expected_m if outline else 0.0))
+
+    def terminate(self, new_status: Status) -> None:
+        if self._grant is not None:
+            self._grant.withdraw()
+        super().terminate(new_status)
 
     def _label(self) -> str:
         if isinstance(self.to, str):
