@@ -8,7 +8,12 @@ the figures ``waiterbt sweep`` reports. Intervals are 95 %:
 - a mean over runs (distance per run) or a pooled rate (e-stops and docks per hour of
   simulated time: the total count over the total hours) -- the percentile bootstrap over
   runs, :data:`BOOTSTRAP_RESAMPLES` resamples from a fixed generator, so the same runs always
-  give the same interval.
+  give the same interval;
+- the waits to a first offer (``docs/serving.md#waits-that-do-not-saturate``): every guest
+  of every run pooled into one Kaplan–Meier curve, its median, 90th percentile and share
+  offered within 5 minutes, with percentile-bootstrap intervals that resample whole runs
+  (a cluster bootstrap: the guests of one evening share one robot and are not independent,
+  so Greenwood's formula, which assumes they are, would give intervals too narrow).
 """
 
 from __future__ import annotations
@@ -19,15 +24,25 @@ from typing import Any
 
 import numpy as np
 
+from waiterbt.core.survival import kaplan_meier
+
 #: the standard normal quantile of 97.5 %: two-sided 95 % intervals
 Z95 = 1.959963984540054
 BOOTSTRAP_RESAMPLES = 4000
 BOOTSTRAP_SEED = 0
 INTERVALS = (
     "95 %: Wilson score interval for shares of runs; percentile bootstrap over runs "
-    f"({BOOTSTRAP_RESAMPLES} resamples, generator seed {BOOTSTRAP_SEED}) for means and "
-    "per-hour rates"
+    f"({BOOTSTRAP_RESAMPLES} resamples, generator seed {BOOTSTRAP_SEED}) for means, "
+    "per-hour rates and the pooled Kaplan-Meier waits to a first offer (whole runs resampled)"
 )
+#: the share of guests offered a drink within this long of their arrival (s)
+WITHIN_S = 300.0
+#: the waits' quantiles reported: (key, q)
+WAIT_QUANTILES = (("wait_first_offer_p50_s", 0.5), ("wait_first_offer_p90_s", 0.9))
+#: the pooled curve's pointwise band is given every this many seconds (s)
+CURVE_STEP_S = 5.0
+# 1 - S(t) is a product of floats: the same allowance as waiterbt.core.survival
+_EPS = 1e-12
 
 
 def wilson(k: int, n: int, z: float = Z95) -> tuple[float, float]:
@@ -148,10 +163,124 @@ def serving(summaries: list[dict[str, Any]], hours: np.ndarray) -> dict[str, Any
         "ci95": _pair(bootstrap_ratio(wait, np.ones(len(wait)))),
         "max": _r(wait.max()),
     }
+    if all("first_offer_waits_s" in s for s in summaries):
+        out.update(first_offer_waits(summaries))
     wasted = sum(int(s["wasted_docks"]) for s in summaries)
     serves = sum(int(s["serves"]) for s in summaries)
     out["wasted_dock_share"] = _share(wasted, serves)
     return out
+
+
+def first_offer_waits(summaries: list[dict[str, Any]]) -> dict[str, Any]:
+    """The waits to a first offer of every guest of every run, pooled into one curve.
+
+    Point estimates are the pooled Kaplan–Meier curve's; each interval is the percentile
+    bootstrap over runs (:data:`BOOTSTRAP_RESAMPLES` resamples of whole runs with their
+    guests, the generator :func:`bootstrap_ratio` uses). A quantile the curve never reaches
+    is None, and so is a bound of its interval that more than 2.5 % of the resamples do not
+    reach: both read "over ``over_s`` s", the longest any guest was followed.
+    """
+    waits = [np.asarray(s["first_offer_waits_s"], dtype=float) for s in summaries]
+    seen = [np.asarray(s["first_offer_observed"], dtype=bool) for s in summaries]
+    d = np.concatenate(waits) if waits else np.zeros(0)
+    o = np.concatenate(seen) if seen else np.zeros(0, dtype=bool)
+    run_of = np.repeat(np.arange(len(summaries)), [len(w) for w in waits])
+    km = kaplan_meier(d.tolist(), o.tolist())
+    horizon = float(d.max()) if len(d) else 0.0
+    grid = np.arange(0.0, horizon + CURVE_STEP_S, CURVE_STEP_S)
+    boot = _bootstrap_km(d, o, run_of, len(summaries), grid)
+    out: dict[str, Any] = {}
+    for key, q in WAIT_QUANTILES:
+        value = km.quantile(q)
+        out[key] = {
+            "value": None if value is None else _r(value),
+            "ci95": [_finite(x) for x in _percentiles(boot[q])],
+            "over_s": _r(horizon),
+        }
+    share = km.share_by(WITHIN_S) if km.n else math.nan
+    out["offered_within_5min"] = {
+        "value": _r(share),
+        "ci95": _pair(_percentiles(boot["within"])),
+    }
+    lo, hi = _percentiles(boot["band"])
+    out["first_offer_curve"] = {
+        "guests": km.n,
+        "offered": km.events,
+        "t_s": [_r(t) for t in km.times],
+        "survival": [_r(x) for x in km.survival],
+        "grid_s": [_r(t) for t in grid],
+        "survival_ci95": [[_r(a), _r(b)] for a, b in zip(lo, hi, strict=True)],
+    }
+    return out
+
+
+def _bootstrap_km(
+    d: np.ndarray, o: np.ndarray, run_of: np.ndarray, runs: int, grid: np.ndarray
+) -> dict[Any, np.ndarray]:
+    """Kaplan–Meier curves of resampled runs, all at once, as weighted curves.
+
+    A resample of runs is a weight per run (how many times it was drawn), so each guest's
+    weight is its run's; the curve of a resample has its steps at (a subset of) the pooled
+    data's event times. Returns, per resample, each quantile of :data:`WAIT_QUANTILES`
+    (inf: not reached), ``1 - S(WITHIN_S)`` and S on ``grid`` (rows: resamples).
+    """
+    out: dict[Any, np.ndarray] = {}
+    if runs == 0 or len(d) == 0:
+        nan = np.full((1, max(len(grid), 1)), math.nan)
+        return {
+            **{q: np.full(1, math.inf) for _, q in WAIT_QUANTILES},
+            "within": nan[:, 0],
+            "band": nan,
+        }
+    order = np.lexsort((~o, d))  # by time, events before censorings at a tie
+    d, o, run_of = d[order], o[order], run_of[order]
+    times = np.unique(d[o])
+    first = np.searchsorted(d, times, side="left")
+    last = np.searchsorted(d, times, side="right")
+    at_within = int(np.searchsorted(times, WITHIN_S, side="right"))
+    at_grid = np.searchsorted(times, grid, side="right")
+    rng = np.random.default_rng(BOOTSTRAP_SEED)
+    idx = rng.integers(0, runs, size=(BOOTSTRAP_RESAMPLES, runs))
+    parts: dict[Any, list[np.ndarray]] = {q: [] for _, q in WAIT_QUANTILES}
+    parts["within"], parts["band"] = [], []
+    for chunk in np.array_split(idx, max(1, BOOTSTRAP_RESAMPLES // 250)):
+        counts = np.stack([np.bincount(row, minlength=runs) for row in chunk]).astype(float)
+        w = counts[:, run_of]  # (resamples, guests), in time order
+        zero = np.zeros((len(w), 1))
+        cw = np.concatenate([zero, np.cumsum(w, axis=1)], axis=1)
+        ce = np.concatenate([zero, np.cumsum(w * o, axis=1)], axis=1)
+        at_risk = cw[:, -1:] - cw[:, first]
+        ended = ce[:, last] - ce[:, first]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            factor = np.where(at_risk > 0, 1.0 - ended / at_risk, 1.0)
+        surv = np.cumprod(factor, axis=1)
+        padded = np.concatenate([np.ones((len(w), 1)), surv], axis=1)  # S before the first
+        for _, q in WAIT_QUANTILES:
+            reached = (1.0 - surv) >= q - _EPS
+            hit = reached.any(axis=1)
+            parts[q].append(np.where(hit, times[np.argmax(reached, axis=1)], math.inf))
+        parts["within"].append(1.0 - padded[:, at_within])
+        parts["band"].append(padded[:, at_grid])
+    for key, chunks in parts.items():
+        out[key] = np.concatenate(chunks)
+    return out
+
+
+def _percentiles(values: np.ndarray) -> tuple[Any, Any]:
+    """The 2.5 % and 97.5 % points of the resamples (columns: each separately).
+
+    The inverted empirical distribution (no interpolation), so a resample that never reaches
+    a quantile (inf) gives an upper bound of inf rather than a mix of numbers and inf.
+    """
+    ordered = np.sort(values, axis=0)
+    n = len(ordered)
+    lo = ordered[max(0, math.ceil(0.025 * n) - 1)]
+    hi = ordered[max(0, math.ceil(0.975 * n) - 1)]
+    return lo, hi
+
+
+def _finite(value: float) -> float | None:
+    return None if math.isinf(value) or math.isnan(value) else _r(value)
 
 
 def _share(k: int, n: int) -> dict[str, Any]:
