@@ -1,6 +1,7 @@
 """Plot a trace: which leaf ran when, commanded velocity and the IR range ahead, the slosh
 against the freeboard, and the path over the world map with the guests' paths and the
-e-stops (needs the 'plot' extra: matplotlib)."""
+e-stops; or, with --waits, the waits to a first offer of two or more sweeps side by side
+(needs the 'plot' extra: matplotlib)."""
 
 from __future__ import annotations
 
@@ -10,7 +11,10 @@ from pathlib import Path
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
     parser.add_argument(
-        "trace", metavar="TRACE.csv", help="a trace written by 'waiterbt run --trace'"
+        "trace",
+        metavar="TRACE.csv",
+        nargs="?",
+        help="a trace written by 'waiterbt run --trace' (not with --waits)",
     )
     parser.add_argument("-o", "--output", required=True, metavar="FIG.png", help="image to write")
     parser.add_argument(
@@ -30,8 +34,27 @@ def add_arguments(parser: argparse.ArgumentParser) -> None:
         help="the guests' paths (default: NAME.guests.csv next to the trace, if there)",
     )
 
+    parser.add_argument(
+        "--waits",
+        nargs="+",
+        metavar="SWEEP.json",
+        help="instead of a trace: the waits to a first offer of 2-6 sweeps"
+        " ('waiterbt sweep --summary'), side by side",
+    )
+
 
 def run(args: argparse.Namespace) -> int:
+    from waiterbt.core.errors import UsageError
+
+    if args.waits:
+        if args.trace is not None:
+            raise UsageError("give a trace or --waits, not both")
+        from waiterbt.tools.waits_plot import plot_waits
+
+        print(f"wrote {plot_waits(args.waits, args.output)}")
+        return 0
+    if args.trace is None:
+        raise UsageError("give a trace (TRACE.csv) or --waits SWEEP.json SWEEP.json")
     from waiterbt.core.shipped import resolve_option
     from waiterbt.record.guest_trace import guests_path_for
     from waiterbt.robot.profile import load_robot

@@ -19,7 +19,7 @@ from typing import Any
 
 from waiterbt.core.options import seconds, seed
 from waiterbt.plugins import driver_names
-from waiterbt.runtime.summary import slosh_share
+from waiterbt.runtime.summary import first_offer_text, slosh_share
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -209,6 +209,9 @@ def human_summary(s: dict[str, Any]) -> str:
             else ""
         ),
     ]
+    waits = first_offer_text(s)
+    if waits is not None:
+        lines.append(waits)
     if s.get("estops_in_place"):
         lines.append(
             f"  e-stops in place (within 5 cm of the previous one) {s['estops_in_place']}, "

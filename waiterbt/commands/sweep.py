@@ -22,6 +22,7 @@ from pathlib import Path
 
 from waiterbt.commands.progress import RunsProgress
 from waiterbt.core.options import positive_int, seconds
+from waiterbt.runtime.summary import interval_text
 
 
 def add_arguments(parser: argparse.ArgumentParser) -> None:
@@ -133,8 +134,10 @@ def report(s: dict) -> str:
                 f"  drinks served/hour     {rate('drinks_per_hour')}",
                 f"  wasted docks/hour      {rate('wasted_docks_per_hour')}",
                 f"  longest wait per run   {w['mean']:.0f} s (95 % bootstrap"
-                f" {_num(w['ci95'][0], 0)}-{_num(w['ci95'][1], 0)}), max {w['max']:.0f} s",
+                f" {_num(w['ci95'][0], 0)}-{_num(w['ci95'][1], 0)}), max {w['max']:.0f} s"
+                " (no target: it saturates)",
             ]
+            lines += first_offer_lines(s)
         if slosh["max"] is not None:
             lines.append(
                 f"  slosh peak             max {100 * slosh['max']:.0f} % of freeboard,"
@@ -152,6 +155,30 @@ def report(s: dict) -> str:
             f" {stuck} run{'' if stuck == 1 else 's'} stuck 60 s or more"
         )
     return "\n".join(lines)
+
+
+def first_offer_lines(s: dict) -> list[str]:
+    """The report's lines on the pooled waits to a first offer (none without them)."""
+    if "wait_first_offer_p50_s" not in s:
+        return []
+    curve = s["first_offer_curve"]
+    lines = [
+        f"  waits to first offer   {curve['offered']} of {curve['guests']} guests offered"
+        " (Kaplan-Meier, every guest of every run; 95 % bootstrap over runs)"
+    ]
+    for key, name in (("wait_first_offer_p50_s", "median"), ("wait_first_offer_p90_s", "p90")):
+        v = s[key]
+        over = v["over_s"] or 0.0
+        lines.append(f"    {name:<20} {interval_text(v, over)}")
+    share = s["offered_within_5min"]
+    lo, hi = share["ci95"]
+    if share["value"] is not None:
+        lines.append(
+            f"    offered within 5 min {100 * share['value']:.1f} %"
+            f" ({_num(None if lo is None else 100 * lo, 1)}-"
+            f"{_num(None if hi is None else 100 * hi, 1)} %)"
+        )
+    return lines
 
 
 def _num(value: float | None, digits: int = 2) -> str:

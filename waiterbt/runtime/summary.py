@@ -77,6 +77,40 @@ def slosh_share(ratio: float) -> str:
     return f"{100 * ratio:.0f} % of the freeboard"
 
 
+def wait_text(value: float | None, over_s: float) -> str:
+    """A wait quantile as a person reads it: ``246 s``, or ``over 600 s`` when the curve of
+    the waits never got there (``over_s``: the longest any guest was followed, the run's
+    length; rounded down, so the statement stays true)."""
+    return f"over {math.floor(over_s + 1e-9):d} s" if value is None else f"{value:.0f} s"
+
+
+def interval_text(v: dict[str, Any], over: float) -> str:
+    """A pooled wait quantile of a sweep (``{value, ci95}``) and its interval, as a person
+    reads it: ``476 s (416-528 s)``, ``over 600 s (416 s to over 600 s)`` or, when not one
+    resample reaches it, ``over 600 s (in every resample)``."""
+    value, (lo, hi) = v["value"], v["ci95"]
+    if value is None and lo is None and hi is None:
+        return f"{wait_text(None, over)} (in every resample)"
+    if lo is None or hi is None:
+        return f"{wait_text(value, over)} ({wait_text(lo, over)} to {wait_text(hi, over)})"
+    return f"{wait_text(value, over)} ({lo:.0f}-{hi:.0f} s)"
+
+
+def first_offer_text(s: dict[str, Any]) -> str | None:
+    """The run summary's line on the waits to a first offer (``docs/serving.md``), or None
+    when the summary has none (not a simulation, or no guest came)."""
+    if s.get("offered_within_5min") is None:
+        return None
+    waits = s.get("first_offer_waits_s") or [s.get("sim_time_s") or 0.0]
+    over = max(waits)
+    return (
+        f"  waits to a first offer: median {wait_text(s['wait_first_offer_p50_s'], over)},"
+        f" 90th percentile {wait_text(s['wait_first_offer_p90_s'], over)},"
+        f" {100 * s['offered_within_5min']:.0f} % offered within 5 min"
+        f" ({s['guests_offered']} of {s['guests']} guests offered)"
+    )
+
+
 def rounded(value: float | None) -> float | None:
     """``value`` rounded to 6 decimals, or None for None, NaN and inf (JSON has neither)."""
     if value is None or math.isnan(value) or math.isinf(value):

@@ -71,6 +71,9 @@ CSV_FIELDS = (
     "drinks_served",
     "wasted_docks",
     "longest_wait_s",
+    "wait_first_offer_p50_s",
+    "wait_first_offer_p90_s",
+    "offered_within_5min",
 )
 
 
