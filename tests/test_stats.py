@@ -153,6 +153,11 @@ def test_guests_of_one_evening_are_not_independent_the_interval_says_so():
     assert share["value"] == pytest.approx(0.5)
     lo, hi = share["ci95"]
     assert lo < 0.35 and hi > 0.65
+    # Greenwood's interval, which takes the 400 guests as independent, is far narrower
+    from waiterbt.core.survival import greenwood_interval
+
+    s_lo, s_hi = greenwood_interval([10.0] * 200 + [600.0] * 200, [True] * 200 + [False] * 200, 300)
+    assert (1 - s_hi, 1 - s_lo) == pytest.approx((0.452, 0.550), abs=1e-3)
     # the median: reached at 10 s in some resamples, never in others: the upper bound is over
     p50 = first_offer_waits(runs)["wait_first_offer_p50_s"]
     assert p50["value"] == 10.0 and p50["ci95"] == [10.0, None]
