@@ -170,3 +170,12 @@ def test_aggregate_reports_the_waits_only_when_every_run_has_them():
     assert aggregate(with_waits)["wait_first_offer_p50_s"]["value"] == 10.0
     without = [{**_summary(0, 0), **base} for _ in range(3)]
     assert "wait_first_offer_p50_s" not in aggregate(without)
+
+
+def test_runs_in_which_nobody_is_offered_a_drink_have_no_quantile():
+    from waiterbt.tools.stats import first_offer_waits
+
+    a = first_offer_waits([_waits_run([5.0, 5.0], [False, False]) for _ in range(3)])
+    assert a["wait_first_offer_p50_s"] == {"value": None, "ci95": [None, None], "over_s": 5.0}
+    assert a["offered_within_5min"] == {"value": 0.0, "ci95": [0.0, 0.0]}
+    assert a["first_offer_curve"]["t_s"] == [] and a["first_offer_curve"]["offered"] == 0

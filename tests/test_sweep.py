@@ -257,6 +257,12 @@ def test_the_csv_has_the_guests_present_and_every_guest_of_the_world(tmp_path):
     assert (s["status"], s["guests"], s["guests_total"]) == ("completed", 1, 2)
     [row] = csv.DictReader(out.open())
     assert (int(row["guests"]), int(row["guests_total"])) == (1, 2)
+    # the guest there was never offered a drink: its wait is censored, no quantile is reached
+    assert (row["wait_first_offer_p50_s"], row["wait_first_offer_p90_s"]) == ("", "")
+    assert float(row["offered_within_5min"]) == 0.0
+    waits = result.summary()
+    assert waits["wait_first_offer_p50_s"]["value"] is None
+    assert waits["first_offer_curve"]["guests"] == 1
 
 
 def test_bad_usage_and_bad_files_exit_2_before_any_run(tmp_path):

@@ -257,6 +257,9 @@ def _bootstrap_km(
         padded = np.concatenate([np.ones((len(w), 1)), surv], axis=1)  # S before the first
         for _, q in WAIT_QUANTILES:
             reached = (1.0 - surv) >= q - _EPS
+            if not len(times):  # nobody was ever offered a drink: no quantile is reached
+                parts[q].append(np.full(len(w), math.inf))
+                continue
             hit = reached.any(axis=1)
             parts[q].append(np.where(hit, times[np.argmax(reached, axis=1)], math.inf))
         parts["within"].append(1.0 - padded[:, at_within])
