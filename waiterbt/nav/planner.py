@@ -32,6 +32,8 @@ from waiterbt.world.shapes import Shape, Vec
 QUAD_SEGS = 4
 #: a point this close to the free space's outline still counts as inside (m)
 TOLERANCE_M = 1e-6
+#: sample points (at 1/4, 1/2, 3/4) that rule a segment out cheaply before the exact test
+_PROBES = (0.25, 0.5, 0.75)
 
 
 def _circumscribed(radius: float) -> float:
@@ -87,6 +89,9 @@ class PathPlanner:
         self.free = free_space(world, inflate_m, extra)
         self._covering = self.free.buffer(TOLERANCE_M)
         shapely.prepare(self._covering)
+        # twice the tolerance: a point outside it is farther than round-off from _covering
+        self._probing = self.free.buffer(2 * TOLERANCE_M)
+        shapely.prepare(self._probing)
         self.vertices = self._outline_vertices()
         self.graph = self._visibility_graph()
 
@@ -152,11 +157,33 @@ class PathPlanner:
             out.extend((float(x), float(y)) for x, y in list(ring)[:-1])
         return out
 
+    def _covered(self, a: np.ndarray, b: np.ndarray) -> np.ndarray:
+        """Is each segment ``a[i]``-``b[i]`` ((N, 2) arrays) covered by the free space?
+
+        Exactly ``shapely.covers(self._covering, linestrings)``, found faster: a segment with
+        a probe point (:data:`_PROBES`) outside the free space grown by twice the tolerance
+        cannot be covered -- the probe, off the true segment by round-off (1e-15 m), is then
+        about :data:`TOLERANCE_M` from the covering -- so only the others (about a fifth in
+        the ballroom) get GEOS's exact, dearer test of the whole segment.
+        """
+        maybe = np.ones(len(a), dtype=bool)
+        d = b - a
+        for f in _PROBES:
+            q = a + f * d
+            maybe &= shapely.contains_xy(self._probing, q[:, 0], q[:, 1])
+        out = np.zeros(len(a), dtype=bool)
+        which = np.flatnonzero(maybe)
+        if len(which):
+            lines = shapely.linestrings(np.stack([a[which], b[which]], axis=1))
+            out[which] = shapely.covers(self._covering, lines)
+        return out
+
     def _visible_from(self, p: Vec) -> list[int]:
         if not self.vertices:
             return []
-        lines = shapely.linestrings([[p, v] for v in self.vertices])
-        return [int(i) for i in np.flatnonzero(shapely.covers(self._covering, lines))]
+        pts = np.asarray(self.vertices, dtype=float)
+        start = np.broadcast_to(np.asarray(p, dtype=float), pts.shape)
+        return [int(i) for i in np.flatnonzero(self._covered(start, pts))]
 
     def _visibility_graph(self) -> nx.Graph:
         g = nx.Graph()
@@ -168,9 +195,7 @@ class PathPlanner:
             return g
         first, second = np.triu_indices(n, k=1)
         pts = np.asarray(verts)
-        coords = np.stack([pts[first], pts[second]], axis=1)
-        lines = shapely.linestrings(coords)
-        ok = shapely.covers(self._covering, lines)
+        ok = self._covered(pts[first], pts[second])
         length = np.hypot(*(pts[first] - pts[second]).T)
         g.add_edges_from(
             (int(a), int(b), {"w": float(w)}) for a, b, w in zip(first[ok], second[ok], length[ok])
