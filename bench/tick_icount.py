@@ -38,20 +38,26 @@ waiterbt.run_mission(mission, seed=0, duration=float(sys.argv[2]))
 
 
 def count(tree: Path, mission: str, seconds: float) -> int:
-    env = {"PYTHONPATH": str(tree), "PYTHONHASHSEED": "0", "PATH": os.environ["PATH"]}
+    # one BLAS thread: no worker spinning while it waits, counted or not from run to run
+    env = {
+        **os.environ,
+        "PYTHONPATH": str(tree),
+        "PYTHONHASHSEED": "0",
+        "OPENBLAS_NUM_THREADS": "1",
+    }
     args = [sys.executable, "-c", CHILD, str(tree / mission), str(seconds)]
     subprocess.run(args, env=env, check=True, capture_output=True)
     with tempfile.TemporaryDirectory() as tmp:
-        out = Path(tmp) / "cg.out"
-        done = subprocess.run(
+        out = Path(tmp) / "callgrind.out"
+        subprocess.run(
             ["valgrind", "--tool=callgrind", f"--callgrind-out-file={out}", *args],
             env=env,
             check=True,
             capture_output=True,
-            text=True,
         )
-    match = re.search(r"Collected : (\d+)", done.stderr)
-    assert match, done.stderr[-2000:]
+        match = re.search(r"^totals: (\d+)", out.read_text(), re.MULTILINE)
+    if match is None:
+        raise SystemExit(f"tick_icount: no totals in callgrind's output for {tree} {mission}")
     return int(match.group(1))
 
 

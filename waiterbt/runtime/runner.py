@@ -259,8 +259,11 @@ class Run:
         """The loop, with everything built before it kept out of the garbage collector's
         sweeps (``gc.freeze``): the tree, the world, the driver and the recorders live for
         the whole run, and sweeping them again and again cost about a tenth of a simulated
-        tick (``docs/benchmarks.md``). They go back to the collector when the loop ends."""
-        gc.collect()
+        tick (``docs/benchmarks.md``). They go back to the collector when the loop ends.
+        Only the young generations are collected first: a full collection walked every
+        object of the process (40 ms a run, a sixth of a short run's set-up in a sweep's
+        worker); garbage already old waits in the frozen set until the loop ends."""
+        gc.collect(1)
         gc.freeze()
         try:
             return self._loop()

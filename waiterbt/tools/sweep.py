@@ -267,7 +267,6 @@ def run_job(job: RunJob) -> dict[str, Any]:
     A file problem on the worker (missing, different from the client's) comes back as an
     error text rather than an exception, so it crosses process and network boundaries intact.
     """
-    from waiterbt.mission import load_mission
     from waiterbt.runtime.runner import RunOptions, run_mission
 
     try:
@@ -278,11 +277,43 @@ def run_job(job: RunJob) -> dict[str, Any]:
                 raise UsageError(
                     f"{path} on worker {os.uname().nodename} differs from the client's"
                 )
-        mission = load_mission(job.mission, job.registry)
-        options = RunOptions(seed=job.seed, duration_s=job.duration_s, world=job.world)
+        mission, world = _loaded(job)
+        options = RunOptions(seed=job.seed, duration_s=job.duration_s, world=world)
         return {"summary": run_mission(mission, options).summary}
     except WaiterbtError as exc:
         return {"error": str(exc), "exit_code": exc.exit_code}
+
+
+#: in a worker process: the files of the last sweep's jobs, loaded and checked once, keyed
+#: by the mission, the world and the files' digests (a job whose files differ loads anew)
+_LOADED: dict[tuple[Any, ...], tuple[Any, Any]] = {}
+
+
+def _loaded(job: RunJob) -> tuple[Any, Any]:
+    """The job's mission and its world as ``waiterbt run`` would build them for the seed.
+
+    Loading and checking the mission (its ``navigate`` places plan paths) and loading the
+    world took about a third of a short run's set-up; a sweep runs one mission on a few
+    worlds many times, so each worker does it once per (mission, world, digests) and draws
+    each seed's world from the loaded one, as the runner would (``sample_world``). A job
+    with a registry of its own is loaded afresh each time.
+    """
+    from waiterbt.core.shipped import resolve_option
+    from waiterbt.mission import load_mission
+    from waiterbt.world.model import load_world
+    from waiterbt.world.randomise import sample_world
+
+    key = (job.mission, job.world, job.digests)
+    cached = _LOADED.get(key) if job.registry is None else None
+    if cached is None:
+        mission = load_mission(job.mission, job.registry)
+        path = resolve_option("world", job.world, "world") if job.world else mission.world_path
+        cached = (mission, load_world(path) if path else None)
+        if job.registry is None:
+            _LOADED.clear()  # one sweep at a time: keep only the latest
+            _LOADED[key] = cached
+    mission, base = cached
+    return mission, (sample_world(base, job.seed) if base is not None else None)
 
 
 def _ignore_sigint() -> None:
