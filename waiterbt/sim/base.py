@@ -68,6 +68,8 @@ class OmniBase:
             self._rise = np.array([0.0, 0.0, 1.0, 0.0])
             self._rise_u = 0.0
         self._maps: dict[float, tuple[np.ndarray, np.ndarray, int]] = {}
+        self._u_key: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
+        self._u_term = np.zeros(0)
 
     @property
     def position(self) -> tuple[float, float]:
@@ -136,8 +138,14 @@ class OmniBase:
     def advance(self, dt_s: float) -> float:
         """Integrate ``dt_s`` seconds; return the largest rise (m) during the interval."""
         stack_x, stack_u, _ = self._map(dt_s)
-        out = stack_x @ self.x + stack_u[:, None] * self.u
+        # the command's term is the same tick after tick until the command or dt changes
+        key = (self.u, stack_u)
+        if key[0] is not self._u_key[0] or key[1] is not self._u_key[1]:
+            self._u_key = key
+            self._u_term = stack_u[:, None] * self.u
+        out = stack_x @ self.x + self._u_term
         self.x = out[:4]
-        rise2 = np.einsum("kj,kj->k", out[4:], out[4:])
-        self.rise_m = math.sqrt(float(rise2[-1]))
-        return math.sqrt(float(rise2.max()))
+        rise = out[4:]
+        rise2 = np.einsum("kj,kj->k", rise, rise).tolist()
+        self.rise_m = math.sqrt(rise2[-1])
+        return math.sqrt(max(rise2))
