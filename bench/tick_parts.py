@@ -4,8 +4,10 @@ The run is profiled with cProfile and each part is the cumulative time of the fu
 are its entry points, less the parts nested inside it (the planner inside the tree, the IR
 inside the driver's ``read`` ...). cProfile slows Python calls more than C work (NumPy,
 shapely), so the shares are of the *profiled* run: they rank the parts, and a part made of
-many small Python calls looks dearer than it is. The unprofiled CPU time per tick is given
-too (``time.process_time``; it moves with the machine's load).
+many small Python calls looks dearer than it is. cProfile's clock is the wall clock: on a
+loaded machine its µs include the waits for a core (only the shares compare between
+runs). The unprofiled CPU time per tick is given too (``time.process_time``; it moves with
+the machine's load, less).
 
     PYTHONPATH=. python bench/tick_parts.py [--seconds 600] [--seed 0] [MISSION ...]
 
