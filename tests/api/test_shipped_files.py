@@ -92,6 +92,21 @@ def test_a_path_that_is_not_there_is_an_error_not_the_shipped_file(key, value, h
     )
 
 
+def test_a_path_the_system_refuses_is_a_located_error_not_a_traceback(tmp_path):
+    # found by the fuzz: a world value of 300 characters (a comment glued to it, no space
+    # before the '#') made stat() raise "File name too long" out of validate
+    long = "x" * 300 + "# a world"
+    for value, message in (
+        (long, f"no shipped world named '{long[:57]}...'"),
+        (f"./{long}", f"world file './{long[:55]}...' cannot be opened: File name too long"),
+    ):
+        (tmp_path / "m.yaml").write_text(f"mission: m\nworld: {value}\n{WAIT}")
+        done = _cli("validate", "m.yaml", cwd=tmp_path)
+        assert done.returncode == 2, done.stderr
+        (line,) = done.stderr.splitlines()
+        assert line.startswith(f"m.yaml:2:8: error: {message}")
+
+
 def test_the_issue_a_copied_mission_without_its_worlds_folder_does_not_validate(tmp_path):
     # the cocktail mission as it was written before names, alone in a folder
     text = (ROOT / "missions" / "cocktail.yaml").read_text()

@@ -70,7 +70,7 @@ def test_the_frequency_is_unit_checked(beep, tmp_path, capsys):
     err = capsys.readouterr().err
     assert err == (
         f"{bad}:3:21: error: 'frequency' is time (s) but must be frequency (Hz); "
-        "accepted units of frequency: Hz\n"
+        "accepted units of frequency: Hz, /min, /h\n"
     )
 
 

@@ -48,7 +48,20 @@ def shipped_path(kind: str, name: str) -> Path | None:
     if not is_name(name):
         return None
     path = DATA / FOLDERS[kind] / f"{name.strip()}.yaml"
-    return path if path.is_file() else None
+    return path if _is_file(path) else None
+
+
+def _is_file(path: Path) -> bool:
+    """``path.is_file()``, False for a name the system refuses (too long, ...)."""
+    try:
+        return path.is_file()
+    except OSError:
+        return False
+
+
+def _short(value: str) -> str:
+    """``value`` as an error message shows it: at most 60 characters."""
+    return value if len(value) <= 60 else f"{value[:57]}..."
 
 
 def shipped_name(kind: str, path: str | Path) -> str | None:
@@ -90,17 +103,20 @@ def locate(kind: str, value: str, folder: Path, against: str | None = None) -> L
             f"the shipped {_noun(kind)}s are {', '.join(known)}"
         )
         for beside in (value, f"{value}.yaml"):
-            if (folder / beside).is_file():
+            if _is_file(folder / beside):
                 written = beside if beside.endswith(".yaml") else f"./{beside}"
                 noun = _noun(kind)
                 hint = (
                     f"a name means a shipped {noun}; for the file in {shown} "
                     f"write '{kind}: {written}'"
                 )
-        return Located(None, f"no shipped {_noun(kind)} named '{value}'", hint)
+        return Located(None, f"no shipped {_noun(kind)} named '{_short(value)}'", hint)
     path = folder / value
-    if path.is_file():
-        return Located(path)
+    try:
+        if path.is_file():
+            return Located(path)
+    except OSError as exc:  # a name the system refuses (too long, ...): no file there
+        return Located(None, f"{kind} file '{_short(value)}' cannot be opened: {exc.strerror}")
     what = "is a directory" if path.is_dir() else "not found"
     where = "" if Path(value).is_absolute() else f" (relative to {shown})"
     name = Path(value).name

@@ -167,7 +167,7 @@ FIELDS: tuple[SummaryField, ...] = (
         True,
     ),
     # newer fields go last, so the results CSV's earlier columns keep their places
-    # the waits to a first offer (docs/serving.md#waits-to-a-first-offer): a Kaplan-Meier
+    # the waits to a first offer (docs/serving.md#waits-that-do-not-saturate): a Kaplan-Meier
     # curve over the run's guests, censored at a departure or the run's end
     _field(
         "wait_first_offer_p50_s",
