@@ -24,8 +24,8 @@ URL = "ws://localhost:9090"  # (the rosbridge url, unused by ros2)
 DT = 0.05  # the hallway mission's tick
 #: how late the first zero may come after max_age and one tick, on a busy 2-core machine
 SLACK_S = 0.05
-#: stale-odometry runs against one robot; bench/ros2_faults.py does 20
-STALE_RUNS = 5
+#: stale-odometry runs against one robot: the issue's 20 of 20, in CI (about 3 s a run)
+STALE_RUNS = 20
 
 
 #: the stale-odometry runs: forward at once (the hallway mission first draws directions)
