@@ -25,6 +25,7 @@ import shapely
 from shapely.geometry import LineString, Point, Polygon, box
 from shapely.ops import nearest_points, unary_union
 
+from waiterbt.nav import planner_cache
 from waiterbt.world.model import World
 from waiterbt.world.shapes import Shape, Vec
 
@@ -108,7 +109,7 @@ class PathPlanner:
         self._probing = self.free.buffer(2 * TOLERANCE_M)
         shapely.prepare(self._probing)
         self.vertices = self._outline_vertices()
-        self.graph = self._visibility_graph()
+        self.graph = planner_cache.visibility_graph(self)  # reused where exact
 
     # --- queries ---------------------------------------------------------------------------
     def is_free(self, p: Vec) -> bool:
