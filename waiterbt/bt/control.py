@@ -20,6 +20,7 @@ from typing import Any
 import py_trees
 from py_trees.common import ParallelPolicy
 
+from waiterbt.bt import quiet
 from waiterbt.bt.decorators import OPERATORS, Guard, MissionTimeout
 from waiterbt.bt.registry import NodeType
 from waiterbt.core.errors import Diagnostics
@@ -34,7 +35,7 @@ def _sequence(memory: bool) -> Callable[..., py_trees.behaviour.Behaviour]:
 
 
 def _make_sequence(name: str, children: list, memory: bool) -> py_trees.behaviour.Behaviour:
-    return py_trees.composites.Sequence(name=name, memory=memory, children=children)
+    return quiet.Sequence(name=name, memory=memory, children=children)
 
 
 def _selector(memory: bool) -> Callable[..., py_trees.behaviour.Behaviour]:
@@ -42,7 +43,7 @@ def _selector(memory: bool) -> Callable[..., py_trees.behaviour.Behaviour]:
 
 
 def _make_selector(name: str, children: list, memory: bool) -> py_trees.behaviour.Behaviour:
-    return py_trees.composites.Selector(name=name, memory=memory, children=children)
+    return quiet.Selector(name=name, memory=memory, children=children)
 
 
 def _parallel(name: str, children: list, policy: str, synchronise: bool):
@@ -64,19 +65,19 @@ def _check_parallel(params: dict[str, Any], marks: ParamMarks, diags: Diagnostic
 
 def _repeat(name: str, child, count: Any):
     runs = -1 if count == "forever" else int(count)
-    return py_trees.decorators.Repeat(name=name, child=child, num_success=runs)
+    return quiet.Repeat(name=name, child=child, num_success=runs)
 
 
 def _retry(name: str, child, count: int):
-    return py_trees.decorators.Retry(name=name, child=child, num_failures=count)
+    return quiet.Retry(name=name, child=child, num_failures=count)
 
 
 def _invert(name: str, child):
-    return py_trees.decorators.Inverter(name=name, child=child)
+    return quiet.Inverter(name=name, child=child)
 
 
 def _force_success(name: str, child):
-    return py_trees.decorators.FailureIsSuccess(name=name, child=child)
+    return quiet.FailureIsSuccess(name=name, child=child)
 
 
 def _check_guard(params: dict[str, Any], marks: ParamMarks, diags: Diagnostics) -> None:

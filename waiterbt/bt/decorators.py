@@ -19,6 +19,7 @@ from typing import Any
 import py_trees
 from py_trees.common import Access, ComparisonExpression, Status
 
+from waiterbt.bt.quiet import QuietDecorator
 from waiterbt.bt.tree_context import MissionClock, context_from
 
 #: The comparison operators a guard may use.
@@ -32,7 +33,7 @@ OPERATORS: dict[str, typing.Callable[[Any, Any], bool]] = {
 }
 
 
-class MissionTimeout(py_trees.decorators.Decorator):
+class MissionTimeout(QuietDecorator):
     """Fail the child if it is still RUNNING ``seconds`` after it started (mission clock).
 
     Reads: the mission clock from ``setup(context=...)``. Commands nothing itself.
@@ -68,7 +69,7 @@ class MissionTimeout(py_trees.decorators.Decorator):
         return self.decorated.status
 
 
-class Guard(py_trees.decorators.Decorator):
+class Guard(QuietDecorator):
     """Run the child only while ``<key> <op> <value>`` holds on the run's blackboard.
 
     Reads: blackboard variable ``key`` (relative to the run's namespace) before every tick.

@@ -29,6 +29,7 @@ import py_trees
 from py_trees.common import Access, Status
 
 from waiterbt.bt.hold import HoldState, MotionGrant
+from waiterbt.bt.quiet import QuietBehaviour
 from waiterbt.bt.tree_context import TreeContext, context_from
 from waiterbt.core.params import Param
 from waiterbt.nodes.run_context import MissionContext
@@ -59,7 +60,7 @@ class _UntilSetup(Generic[_C]):
         raise RuntimeError(f"{leaf.name}: {self.what}")
 
 
-class Leaf(py_trees.behaviour.Behaviour):
+class Leaf(QuietBehaviour):
     """Base of the leaf nodes (not itself a node type).
 
     Subclasses set ``TYPE``, ``PARAMS`` and ``SUMMARY`` and take ``name`` plus one keyword per
