@@ -1,7 +1,7 @@
 """navigate from the ballroom's start to each table and the bar, against the same path driven
 as ``move`` legs that stop at each corner (docs/navigation.md).
 
-    python bench/navigate_vs_move.py [--seed S] [--no-drift]
+    python bench/navigate_vs_move.py [--seed S] [--no-drift] [--limits V A J] [--slosh]
 
 Both run in ``missions/worlds/ballroom_empty.yaml`` with the default robot (odometry drift
 on), the limits of ``missions/evening.yaml`` and a resume-mode e-stop guard. The ``move``
@@ -9,7 +9,10 @@ legs follow the path ``navigate`` plans (its corners, in the odometry frame), so
 way of driving it differs. ``navigate``'s time is split into its path and the short move that
 closes the last gap to the place with the IR (docs/navigation.md#arriving-by-the-ir), which
 the ``move`` legs do not make; "faster" compares the paths. The last column is how far the
-robot truly ends from the 0.45 m gap to the place's outline.
+robot truly ends from the 0.45 m gap to the place's outline. ``--limits`` replaces the
+evening's 0.3 m/s, 0.3 m/s², 0.5 m/s³; ``--slosh`` runs both with ``profile: slosh``. The last
+line is the bound of "faster" on each trip with corners: the legs' time over the whole path's
+rest-to-rest time (navigate with corners that cost nothing, the path not cut).
 """
 
 from __future__ import annotations
@@ -22,8 +25,9 @@ from dataclasses import replace
 from pathlib import Path
 
 from waiterbt.mission import load_mission
+from waiterbt.motion.limits import Limits, rest_to_rest_duration
 from waiterbt.nav.goals import goal_candidates
-from waiterbt.nav.planner import PathPlanner
+from waiterbt.nav.planner import PathPlanner, path_length
 from waiterbt.robot.profile import DEFAULT, RobotProfile
 from waiterbt.runtime.runner import RunOptions, run_mission
 from waiterbt.world.model import World, load_world
@@ -35,7 +39,7 @@ WORLD = ROOT / "missions" / "worlds" / "ballroom_empty.yaml"
 HEAD = """\
 mission: {name}
 duration: 300
-limits: {{speed: 0.3, accel: 0.3, jerk: 0.5, emergency: {{accel: 1.0, jerk: 5.0}}}}
+limits: {{speed: {v}, accel: {a}, jerk: {j}, emergency: {{accel: 1.0, jerk: 5.0}}{profile}}}
 world: {world}
 tree:
   selector:
@@ -69,7 +73,13 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--seed", type=int, default=0)
     parser.add_argument("--no-drift", action="store_true", help="perfect odometry")
+    parser.add_argument("--limits", type=float, nargs=3, default=(0.3, 0.3, 0.5))
+    parser.add_argument("--slosh", action="store_true", help="limits: {profile: slosh}")
     args = parser.parse_args()
+    v, a, j = args.limits
+    head = HEAD.replace("{v}", f"{v:g}").replace("{a}", f"{a:g}").replace("{j}", f"{j:g}")
+    head = head.replace("{profile}", ", profile: slosh" if args.slosh else "")
+    bounds = []
     robot = DEFAULT
     if args.no_drift:
         robot = replace(DEFAULT, sim=replace(DEFAULT.sim, odometry_slip=0.0, wheel_scale=0.0))
@@ -84,7 +94,7 @@ def main() -> None:
     print("|---|---|---|---|---|---|---|---|---|")
     for place in places:
         nav, closing_at = run(
-            HEAD.format(name="nav", world=WORLD) + f"    - navigate: {{to: {place}}}\n",
+            head.format(name="nav", world=WORLD) + f"    - navigate: {{to: {place}}}\n",
             args.seed,
             robot,
         )
@@ -99,8 +109,11 @@ def main() -> None:
             for x, y in path[1:]
         )
         moves, _ = run(
-            HEAD.format(name="legs", world=WORLD) + "    - sequence:\n" + legs, args.seed, robot
+            head.format(name="legs", world=WORLD) + "    - sequence:\n" + legs, args.seed, robot
         )
+        whole = rest_to_rest_duration(path_length(path), Limits(v, a, j))
+        if len(path) > 2:
+            bounds.append(f"{place} {moves['sim_time_s'] / whole:.2f}x")
         end = math.dist(nav["final_pose"], nav["true_final_pose"]) * 100
         closing = nav["sim_time_s"] - closing_at
         print(
@@ -113,6 +126,7 @@ def main() -> None:
             f" {end:.1f} |"
             f" {true_gap(nav, world, place):+.1f} / {true_gap(moves, world, place):+.1f} |"
         )
+    print("\nbound of 'faster' (corners free, path not cut): " + ", ".join(bounds))
 
 
 if __name__ == "__main__":

@@ -13,8 +13,10 @@ Corner speeds (:func:`corner_speed`): the largest speed, up to the top speed, fo
 
 - the slosh model (:func:`~waiterbt.motion.slosh.simulate_slosh`, the glass at rest before
   the turn, 3 s of liquid after it) keeps the rise within ``margin`` of the freeboard;
-- the turn cuts the corner by at most ``cut_m`` (the closest approach of the blended path
-  to the corner, ``docs/navigation.md``: it comes off the clearance);
+- the turn cuts the corner by at most its allowance (the closest approach of the blended
+  path to the corner, ``docs/navigation.md``: it comes off the clearance): ``cut_m`` plus
+  the room the free space leaves round that corner (:func:`corner_room`), so where the room
+  allows the arc is wider and the corner faster;
 - the turn's run-in and run-out ``L`` fit in half of each straight.
 
 After each corner, and on a straight whenever the belief (odometry) is more than half a
@@ -119,6 +121,34 @@ def corner_speed(
     return best
 
 
+def corner_room(path: Sequence[Vec], free: object) -> list[float]:
+    """The room (m) round each inner corner of ``path``: how far the path within half a leg of
+    the corner (as far as a turn's run-in and run-out may reach) stays inside ``free`` (a
+    shapely area: where the robot's centre keeps the planner's clearance).
+
+    A blended turn keeps within its cut of the path it rounds, so cutting a corner by
+    ``cut_m`` plus this room keeps at least the planner's clearance less ``cut_m`` -- what a
+    fixed cut of ``cut_m`` keeps (docs/motion.md#corners-limited-by-the-liquid). A corner
+    on an obstacle's grown outline (every corner of a shortest path) has no room; 0 as well
+    where the path leaves ``free``.
+    """
+    import shapely
+
+    boundary = shapely.boundary(free)
+    pts = [(float(p[0]), float(p[1])) for p in path]
+    out = []
+    for k in range(1, len(pts) - 1):
+        a, b, c = pts[k - 1], pts[k], pts[k + 1]
+        ua, uc = _unit(b, a), _unit(b, c)
+        ha, hc = math.dist(a, b) / 2.0, math.dist(b, c) / 2.0
+        near = shapely.LineString(
+            [(b[0] + ha * ua[0], b[1] + ha * ua[1]), b, (b[0] + hc * uc[0], b[1] + hc * uc[1])]
+        )
+        inside = bool(shapely.covers(free, near))
+        out.append(float(shapely.distance(near, boundary)) if inside else 0.0)
+    return out
+
+
 class Braking:
     """Jerk-limited braking distances along a line (one reused 1-D Ruckig solver)."""
 
@@ -169,6 +199,8 @@ class PathFollower:
     (a dict the caller keeps) remembers corner speeds between paths; ``lag_s`` is the
     motors' lag: the belief is carried that far ahead along the commanded velocity, and at
     the end the wheels are given three of it to come to rest before a residual is measured.
+    ``room`` (one per inner corner, :func:`corner_room`) widens each corner's cut beyond
+    ``cut_m`` where the room allows.
     """
 
     def __init__(
@@ -182,6 +214,7 @@ class PathFollower:
         tolerance_m: float = 0.02,
         cache: dict | None = None,
         lag_s: float = 0.0,
+        room: Sequence[float] | None = None,
     ):
         self.path: list[Vec] = [(float(p[0]), float(p[1])) for p in path]
         self.limits = limits
@@ -192,11 +225,13 @@ class PathFollower:
         self.turns: list[Turn] = [Turn(0.0, 0.0, 0.0, 0.0)]  # the start: from rest
         for k in range(1, len(self.path) - 1):
             theta = turn_angle(self.path[k - 1], self.path[k], self.path[k + 1])
-            room = min(legs[k - 1], legs[k]) / 2.0
-            key = (round(theta, 2), round(room, 2), limits, margin, cut_m, dt)
+            reach = min(legs[k - 1], legs[k]) / 2.0
+            extra = math.floor(max(0.0, room[k - 1]) * 100.0) / 100.0 if room else 0.0
+            cut = cut_m + extra  # whole cm, never more than the room
+            key = (round(theta, 2), round(reach, 2), limits, margin, cut, dt)
             turn = cache.get(key) if cache is not None else None
             if turn is None:
-                turn = corner_speed(round(theta, 2), limits, glass, margin, cut_m, room, dt)
+                turn = corner_speed(round(theta, 2), limits, glass, margin, cut, reach, dt)
                 if cache is not None:
                     cache[key] = turn
             self.turns.append(turn)

@@ -12,7 +12,7 @@ from waiterbt.core.errors import Diagnostics
 from waiterbt.core.params import Param, ParamMarks
 from waiterbt.motion.slosh import Glass
 from waiterbt.nav import require
-from waiterbt.nav.follow import PathFollower
+from waiterbt.nav.follow import PathFollower, corner_room
 from waiterbt.nodes.base import MotionLeaf
 from waiterbt.world.places import NavMap
 
@@ -306,6 +306,9 @@ class Navigate(MotionLeaf):
             self.no_path_since = None
             run.emit(f"navigate: {len(path) - 1} legs to {self._label()}")
         glass = Glass.from_config(run.robot.glass)
+        # corners cut by corner_cut plus the room the free space leaves round each
+        # (docs/motion.md#corners-limited-by-the-liquid); none on a step aside
+        room = None if self.aside else corner_room(path, planner.free)
         odom = [nav_map.to_odometry(p) for p in path]
         self.follower = PathFollower(
             odom,
@@ -316,6 +319,7 @@ class Navigate(MotionLeaf):
             run.dt_s,
             cache=self.turns,
             lag_s=run.robot.wheels.motor_lag_s,
+            room=room,
         )
         self._share(odom)  # the guards judge this path, the robot's sweep, not a straight ray
 
