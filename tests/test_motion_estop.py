@@ -22,9 +22,16 @@ LIMITS = Limits(TOP, 1.52, 512.0)  # missions/rhombus_slosh.yaml
 PHASES = [2.0 * math.pi * k / 24 for k in range(24)]
 
 
-def estop(profile: str, phase: float, amplitude_m: float, within: float | None = None):
+def estop(
+    profile: str,
+    phase: float,
+    amplitude_m: float,
+    within: float | None = None,
+    glass_stops: bool | None = None,
+    limits: Limits = LIMITS,
+):
     """(peak rise / freeboard, true stopping distance m, engine) of an e-stop from cruise."""
-    engine = MotionEngine(LIMITS, EMERGENCY, profile=profile, glass=GLASS)
+    engine = MotionEngine(limits, EMERGENCY, profile=profile, glass=GLASS, glass_stops=glass_stops)
     engine.stop_within_m = within
     base = OmniBase(DEFAULT.wheels, DEFAULT.wheels.motor_lag_s, GLASS)
     base.command(TOP, 0.0)
@@ -64,7 +71,9 @@ def test_an_emergency_stop_from_the_top_speed_never_spills_at_any_slosh_phase():
 def test_the_fixed_emergency_stop_spills_where_the_glass_aware_one_does_not():
     # the same mission's fixed rule (the harder of the emergency and mission limits:
     # 1.52 m/s², 512 m/s³) from the same states: measured 1.127 of the freeboard at worst
-    worst = max(estop("optimal", phase, 0.5 * GLASS.freeboard_m)[0] for phase in PHASES)
+    worst = max(
+        estop("optimal", phase, 0.5 * GLASS.freeboard_m, glass_stops=False)[0] for phase in PHASES
+    )
     assert worst > 1.0
 
 

@@ -107,9 +107,11 @@ class MotionEngine:
         glass: the glass the ``slosh`` profile shapes its commands for (default: the
             default robot's glass, docs/motion.md#the-slosh-profile).
         shaper: the ``slosh`` profile's input shaper, one of ``zv``, ``zvd``, ``ei``.
-        lag_s: the base's motor lag (s): with the ``slosh`` profile the engine models what its
-            commands do to the glass and plans emergency stops from that state
-            (docs/motion.md#glass-aware-emergency-stops).
+        lag_s: the base's motor lag (s): with the ``slosh`` and ``optimal`` profiles the engine
+            models what its commands do to the glass and plans emergency stops from that
+            state (docs/motion.md#glass-aware-emergency-stops).
+        glass_stops: plan emergency stops from the glass's state (default: with the
+            ``slosh`` and ``optimal`` profiles; False: the fixed emergency limits).
 
     Raises:
         ValueError: an unknown profile, planar mode or shaper.
@@ -125,6 +127,7 @@ class MotionEngine:
         glass: Glass | None = None,
         shaper: str = "zv",
         lag_s: float = 0.1,
+        glass_stops: bool | None = None,
     ) -> None:
         if profile not in PROFILES:
             raise ValueError(f"unknown motion profile {profile!r}; expected one of {PROFILES}")
@@ -135,8 +138,10 @@ class MotionEngine:
         self.glass = glass if glass is not None else Glass()
         self.shaper = Shaper.design(shaper, self.glass.omega1, self.glass.damping)
         self._shaped: ShapedRun | None = None
-        #: the glass as the commands leave it (``slosh`` profile only)
-        self.observer = GlassObserver(self.glass, lag_s) if profile == "slosh" else None
+        if glass_stops is None:
+            glass_stops = profile in ("slosh", "optimal")
+        #: the glass as the commands leave it (with glass-aware emergency stops only)
+        self.observer = GlassObserver(self.glass, lag_s) if glass_stops else None
         #: the last glass-aware emergency stop: (its limits, predicted peak m, distance m)
         self.last_stop: tuple[Limits, float, float] | None = None
         #: the longest an emergency stop may run (m), e.g. the guard's range less its
@@ -299,12 +304,18 @@ class MotionEngine:
         """The glass-aware emergency stop (docs/motion.md#glass-aware-emergency-stops): of the
         ladder's stops within ``stop_within_m``, the shortest whose predicted peak rise stays
         under ``SPARE`` times the freeboard; if none is, the one with the lowest peak; if no
-        stop is within the distance, the shortest."""
+        stop is within the distance, the shortest. The ``slosh`` profile tries the whole
+        ladder; the others the emergency limits first and then only the ladder's stops that
+        are no harder (so a stop that is safe is today's)."""
         assert self.observer is not None
         dt, glass = self._dt, self.glass
         settle = glass.period_s + 3.0 * self.observer.lag_s
         tried = []
-        for lim in stop_ladder(self._limits.speed, glass):
+        ladder = stop_ladder(self._limits.speed, glass)
+        if self.profile != "slosh":
+            e = self.emergency_limits
+            ladder = [e] + [m for m in ladder if m.accel <= e.accel and m.jerk <= e.jerk]
+        for lim in ladder:
             pieces = self._velocity_plan(s, (0.0, 0.0), lim)
             end = sum(p.duration for p in pieces[:-1])
             probe = _PlanRun(pieces, False)
@@ -314,6 +325,10 @@ class MotionEngine:
                 commands.append((last[2], last[3]))
             peak = self.observer.predict_peak(commands, dt, settle)
             tried.append((lim, peak, math.hypot(last[0] - s[0], last[1] - s[1]), pieces))
+            if self.profile != "slosh" and len(tried) == 1 and peak < SPARE * glass.freeboard_m:
+                room = self.stop_within_m
+                if room is None or tried[0][2] <= room:
+                    break  # the emergency limits are safe here: the shortest of the ladder
         room = self.stop_within_m
         within = [t for t in tried if room is None or t[2] <= room]
         safe = [t for t in within if t[1] < SPARE * glass.freeboard_m]

@@ -209,6 +209,11 @@ class EstopGuard(Leaf):
     def trigger(self, why: Blocked) -> None:
         run = self.run
         run.guard.stopped(f"estop_guard '{self.name}': {why}")
+        # a glass-aware stop stays within the range less the latency's run-on
+        # (docs/motion.md#glass-aware-emergency-stops)
+        speed = math.hypot(*run.motion.velocity)
+        lag = run.robot.wheels.motor_lag_s
+        run.engine.stop_within_m = max(0.0, self.range_m - speed * lag - STOP_SPARE_M)
         run.engine.stop(self.stop_kind)
         run.counters.estops += 1
         run.emit("estop")
