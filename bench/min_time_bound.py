@@ -70,17 +70,20 @@ def plant(glass: Glass, lag_s: float) -> tuple[np.ndarray, np.ndarray, float]:
     return a, b, glass.static_gain / lag_s
 
 
-def feasible(
-    duration: float,
+def rest_to_rest_lp(
+    n: int,
+    h: float,
     distance: float,
     cap: float,
     rise_max: float,
     glass: Glass,
-    n: int,
+    checks: tuple[float, ...],
     lag_s: float = LAG_S,
     static: bool = True,
 ) -> np.ndarray | None:
-    """A command (``n`` values, m/s) moving ``distance`` rest to rest in ``duration``, or None.
+    """The one LP of this script: ``n`` commands held ``h`` s each moving the plant
+    ``distance`` m rest to rest, the rise under ``rise_max`` at the fractions ``checks`` of
+    every interval (0: its start); the commands (m/s), or None when infeasible.
 
     ``static=False`` bounds only the mode's ``eta`` (not the share that follows the
     acceleration at once): a weaker constraint, kept to compare with other formulations.
@@ -88,19 +91,15 @@ def feasible(
     from scipy.optimize import linprog
 
     a, b, s = plant(glass, lag_s)
-    h = duration / n
     phi, gam = zoh(a, b, h)
-    phi2, gam2 = zoh(a, b, h / 2)
+    points = [(np.eye(4), np.zeros((4, 1))) if f == 0.0 else zoh(a, b, f * h) for f in checks]
     s = s if static else 0.0
     x = np.zeros((4, n))  # the state as a linear map of the commands
     rows = []
     for i in range(n):
-        for state, at_end in ((x, False), (phi2 @ x, None), (phi @ x, True)):
-            st = state.copy()
-            if at_end is None:
-                st[:, i] += gam2[:, 0]
-            elif at_end:
-                st[:, i] += gam[:, 0]
+        for p, g in points:
+            st = p @ x
+            st[:, i] += g[:, 0]
             r = st[2] + s * st[1]
             r[i] -= s
             rows.append(r)
@@ -117,6 +116,23 @@ def feasible(
         method="highs",
     )
     return res.x if res.status == 0 else None
+
+
+def feasible(
+    duration: float,
+    distance: float,
+    cap: float,
+    rise_max: float,
+    glass: Glass,
+    n: int,
+    lag_s: float = LAG_S,
+    static: bool = True,
+) -> np.ndarray | None:
+    """A command (``n`` values, m/s) moving ``distance`` rest to rest in ``duration``, or None;
+    the rise checked at both ends and the middle of every interval."""
+    return rest_to_rest_lp(
+        n, duration / n, distance, cap, rise_max, glass, (0.0, 0.5, 1.0), lag_s, static
+    )
 
 
 def bound(
@@ -145,37 +161,13 @@ def bound(
 def grid_bound(
     distance: float, dt: float, cap: float, rise_max: float, glass: Glass, sub: int = 4
 ) -> int:
-    """The fewest commands held ``dt`` each (the control step's grid) that move the plant
-    ``distance`` m rest to rest, the rise checked at ``sub`` points of every step."""
-    from scipy.optimize import linprog
-
-    a, b, s = plant(glass, LAG_S)
-    phi, gam = zoh(a, b, dt)
-    subs = [zoh(a, b, dt * (m + 1) / sub) for m in range(sub)]
+    """The fewest commands held ``dt`` each (the control step's grid: the bound of the plant
+    sampled at the control rate, a zero-order hold) that move the plant ``distance`` m rest
+    to rest, the rise checked at ``sub`` points of every step."""
+    checks = (0.0, *((m + 1) / sub for m in range(sub)))
 
     def ok(n: int) -> bool:
-        x = np.zeros((4, n))
-        rows = []
-        for i in range(n):
-            for p, g in [(np.eye(4), np.zeros((4, 1))), *subs]:
-                st = p @ x
-                st[:, i] += g[:, 0]
-                r = st[2] + s * st[1]
-                r[i] -= s
-                rows.append(r)
-            x = phi @ x
-            x[:, i] += gam[:, 0]
-        r_mat = np.array(rows)
-        res = linprog(
-            np.zeros(n),
-            A_ub=np.vstack([r_mat, -r_mat]),
-            b_ub=np.full(2 * len(rows), rise_max),
-            A_eq=x,
-            b_eq=np.array([distance, 0.0, 0.0, 0.0]),
-            bounds=[(-cap, cap)] * n,
-            method="highs",
-        )
-        return bool(res.status == 0)
+        return rest_to_rest_lp(n, dt, distance, cap, rise_max, glass, checks) is not None
 
     lo = math.ceil(distance / (cap * dt)) - 1  # at the cap from the first step: infeasible
     hi = lo + 8
@@ -249,9 +241,10 @@ def main(argv: list[str] | None = None) -> int:
     for hz in args.hz:
         dt = 1.0 / hz
         n = grid_bound(leg, dt, cap, rise, glass)
+        sampled = 4 * n * dt
         print(
             f"{hz:g} Hz commands (held a step each): at least {n} steps per leg, rhombus "
-            f"{4 * n * dt:.2f} s"
+            f"{sampled:.2f} s (the bound of the plant sampled at {hz:g} Hz)"
         )
         best = fastest_slosh(RHOMBUS, cap, glass, args.margin, dt)
         if best is None:
@@ -260,7 +253,8 @@ def main(argv: list[str] | None = None) -> int:
         t, ratio, a, j = best
         print(
             f"  slosh profile (zv), {hz:g} Hz, speed {cap:.4f}, accel {a:g}, jerk {j:g}: rhombus "
-            f"{t:.2f} s, peak {ratio:.3f} of the freeboard: {t / route_bound:.4f} x the bound"
+            f"{t:.2f} s, peak {ratio:.3f} of the freeboard: {t / route_bound:.4f} x the bound,"
+            f" {t / sampled:.4f} x the {hz:g} Hz sampled plant's"
         )
     print(f"({time.perf_counter() - began:.0f} s wall)")
     return 0
