@@ -44,6 +44,7 @@ from ruckig import (
 from waiterbt.motion.engine import MotionEngine, MotionState
 from waiterbt.motion.limits import Limits
 from waiterbt.motion.plan import Planner
+from waiterbt.motion.shaping import Shaper
 from waiterbt.motion.slosh import Glass, simulate_slosh
 
 Vec = tuple[float, float]
@@ -58,18 +59,35 @@ SLOSH_AFTER_S = 3.0
 
 @dataclass(frozen=True)
 class Turn:
-    """A corner: its speed (m/s), run-in/run-out ``blend_m`` and corner cut ``cut_m``."""
+    """A corner: its speed (m/s), run-in/run-out ``blend_m`` and corner cut ``cut_m``;
+    ``extra_m``: how much longer the run-out is than the run-in (a shaped turn's)."""
 
     speed: float
     blend_m: float
     cut_m: float
     slosh_ratio: float
+    extra_m: float = 0.0
 
 
-def turn_profile(speed: float, theta: float, limits: Limits, glass: Glass, dt: float) -> Turn:
-    """What turning by ``theta`` (rad) at ``speed`` does: run-in, corner cut, peak slosh."""
+def turn_profile(
+    speed: float,
+    theta: float,
+    limits: Limits,
+    glass: Glass,
+    dt: float,
+    shaper: Shaper | None = None,
+    lag_s: float = 0.0,
+) -> Turn:
+    """What turning by ``theta`` (rad) at ``speed`` does: run-in, corner cut, peak slosh.
+
+    With ``shaper`` (the ``slosh`` profile's) the whole corner is modelled as the engine and
+    the follower drive it: braking from the top speed, the turn, speeding up again, each
+    shaped, through the motors' ``lag_s``, the liquid followed to rest
+    (:func:`_shaped_turn`)."""
     if speed <= 0.0 or theta <= 1e-9:
         return Turn(speed, 0.0, 0.0, 0.0)
+    if shaper is not None:
+        return _shaped_turn(speed, theta, limits, glass, dt, shaper, lag_s)
     d2 = (math.cos(theta), math.sin(theta))
     pieces = Planner().velocity(
         (0.0, 0.0, speed, 0.0, 0.0, 0.0), (speed * d2[0], speed * d2[1]), limits, limits.speed
@@ -91,6 +109,76 @@ def turn_profile(speed: float, theta: float, limits: Limits, glass: Glass, dt: f
     return Turn(speed, blend, cut, float(rise.max()) / glass.freeboard_m)
 
 
+def _shaped_turn(
+    speed: float, theta: float, limits: Limits, glass: Glass, dt: float, shaper: Shaper, lag: float
+) -> Turn:
+    """A corner of the ``slosh`` profile (docs/motion.md#corners-limited-by-the-liquid).
+
+    The reference (the unshaped S-curve) brakes from the top speed to ``speed``, holds it for
+    the shaper's length (until the shaped command has braked too: the follower starts the
+    turn when the command reaches the run-in), turns, holds for the shaper's length again
+    (until the engine reports the turn done) and speeds up to the top speed along the new
+    heading. The command is the shaped reference; the base follows it through the lag, and
+    its true acceleration drives the liquid. The shaped command runs ``speed`` times the
+    shaper's mean delay behind the reference, so the run-in is that much longer: the
+    reference's turn, symmetric about the corner, is then on the path's corner, and the cut
+    is the command's closest approach to it."""
+    top, d2 = limits.speed, (math.cos(theta), math.sin(theta))
+    planner, wait = Planner(), shaper.delay_s
+    chain: list[tuple[float, list]] = []  # (begins at, pieces)
+    braked = 0.0
+    if speed < top - 1e-12:
+        chain.append(
+            (0.0, planner.velocity((0.0, 0.0, top, 0.0, 0.0, 0.0), (speed, 0.0), limits, top))
+        )
+        braked = sum(p.duration for p in chain[-1][1][:-1])
+    turn_at = braked + wait
+    h = dt / 4.0
+
+    def ref(t: float) -> tuple:
+        if not chain or t < chain[0][0]:
+            return (top * t, 0.0, top, 0.0, 0.0, 0.0)
+        i = len(chain) - 1
+        while chain[i][0] > t:
+            i -= 1
+        local = t - chain[i][0]
+        for piece in chain[i][1]:
+            if local < piece.duration:
+                return piece.sample(local)
+            local -= piece.duration
+        return chain[i][1][-1].sample(local)
+
+    start = ref(turn_at)
+    pieces = planner.velocity(start, (speed * d2[0], speed * d2[1]), limits, top)
+    turn_s = sum(p.duration for p in pieces[:-1])
+    chain.append((turn_at, pieces))
+    t1 = turn_at + turn_s + wait
+    chain.append((t1, planner.velocity(ref(t1), (top * d2[0], top * d2[1]), limits, top)))
+    end = t1 + sum(p.duration for p in chain[-1][1][:-1]) + wait + SLOSH_AFTER_S
+    times = np.arange(-wait, end + h / 2.0, h)
+    cmd = np.zeros((times.size, 6))
+    for amp, delay in zip(shaper.amplitudes, shaper.times):
+        cmd += amp * np.array([ref(float(t) - delay) for t in times])
+    # the base through the lag (exact for a command held over each sub-step)
+    decay = math.exp(-h / max(lag, 1e-9)) if lag > 0.0 else 0.0
+    v = np.array([top, 0.0])
+    acc = np.zeros((times.size, 2))
+    for k in range(times.size):
+        u = cmd[k, 2:4]
+        acc[k] = (u - v) / lag if lag > 0.0 else cmd[k, 4:6]
+        v = u + (v - u) * decay
+    rise = simulate_slosh(times, acc[:, 0], acc[:, 1], glass)
+    half = speed * turn_s / 2.0
+    corner = (start[0] + half, start[1])
+    during = (times >= turn_at - h) & (times <= turn_at + turn_s + wait + h)
+    cut = float(np.min(np.hypot(cmd[during, 0] - corner[0], cmd[during, 1] - corner[1])))
+    lead = speed * sum(a * t for a, t in zip(shaper.amplitudes, shaper.times))
+    ratio = float(rise.max()) / glass.freeboard_m
+    # run-in: half the turn plus the lead; run-out: half the turn plus the shaper's length less
+    # the lead
+    return Turn(speed, half + lead, cut, ratio, speed * wait - 2.0 * lead)
+
+
 def corner_speed(
     theta: float,
     limits: Limits,
@@ -99,21 +187,28 @@ def corner_speed(
     cut_m: float,
     max_blend_m: float,
     dt: float,
+    shaper: Shaper | None = None,
+    lag_s: float = 0.0,
 ) -> Turn:
     """The fastest turn by ``theta`` (rad) within the slosh ``margin``, ``cut_m`` and
-    ``max_blend_m`` (bisection on the speed, 1 mm/s)."""
+    ``max_blend_m`` (bisection on the speed, 1 mm/s); ``shaper`` and ``lag_s``: see
+    :func:`turn_profile`."""
 
     def fits(turn: Turn) -> bool:
-        return turn.slosh_ratio <= margin and turn.cut_m <= cut_m and turn.blend_m <= max_blend_m
+        return (
+            turn.slosh_ratio <= margin
+            and turn.cut_m <= cut_m
+            and turn.blend_m + max(turn.extra_m, 0.0) <= max_blend_m
+        )
 
-    top = turn_profile(limits.speed, theta, limits, glass, dt)
+    top = turn_profile(limits.speed, theta, limits, glass, dt, shaper, lag_s)
     if fits(top):
         return top
     lo, hi = 0.0, limits.speed
     best = Turn(0.0, 0.0, 0.0, 0.0)
     while hi - lo > 1e-3:
         mid = (lo + hi) / 2.0
-        turn = turn_profile(mid, theta, limits, glass, dt)
+        turn = turn_profile(mid, theta, limits, glass, dt, shaper, lag_s)
         if fits(turn):
             lo, best = mid, turn
         else:
@@ -200,7 +295,8 @@ class PathFollower:
     motors' lag: the belief is carried that far ahead along the commanded velocity, and at
     the end the wheels are given three of it to come to rest before a residual is measured.
     ``room`` (one per inner corner, :func:`corner_room`) widens each corner's cut beyond
-    ``cut_m`` where the room allows.
+    ``cut_m`` where the room allows. ``shaper``: the engine's, with the ``slosh`` profile
+    (its corners are modelled shaped, through the lag: :func:`turn_profile`).
     """
 
     def __init__(
@@ -215,6 +311,7 @@ class PathFollower:
         cache: dict | None = None,
         lag_s: float = 0.0,
         room: Sequence[float] | None = None,
+        shaper: Shaper | None = None,
     ):
         self.path: list[Vec] = [(float(p[0]), float(p[1])) for p in path]
         self.limits = limits
@@ -228,15 +325,21 @@ class PathFollower:
             reach = min(legs[k - 1], legs[k]) / 2.0
             extra = math.floor(max(0.0, room[k - 1]) * 100.0) / 100.0 if room else 0.0
             cut = cut_m + extra  # whole cm, never more than the room
-            key = (round(theta, 2), round(reach, 2), limits, margin, cut, dt)
+            key: tuple = (round(theta, 2), round(reach, 2), limits, margin, cut, dt)
+            if shaper is not None:
+                key += (shaper, lag_s)
             turn = cache.get(key) if cache is not None else None
             if turn is None:
-                turn = corner_speed(round(theta, 2), limits, glass, margin, cut, reach, dt)
+                turn = corner_speed(
+                    round(theta, 2), limits, glass, margin, cut, reach, dt, shaper, lag_s
+                )
                 if cache is not None:
                     cache[key] = turn
             self.turns.append(turn)
         self.turns.append(Turn(0.0, 0.0, 0.0, 0.0))  # the end: at rest
         self.braking = Braking()
+        #: a shaped command runs this long (the shaper's mean delay) behind its reference
+        self.lead_s = sum(a * t for a, t in zip(shaper.amplitudes, shaper.times)) if shaper else 0.0
         self.leg = 0  # heading from path[leg] to path[leg + 1]
         self.phase = "start"
         self._wait = 0
@@ -286,6 +389,8 @@ class PathFollower:
                 self._reaim(engine, belief, corner, top)
             if self.phase == "cruise":
                 need = self.braking.distance(v, ax * hx + ay * hy, nxt.speed, self.limits)
+                # a shaped command ends its braking farther on, by the lead it loses
+                need += (v - nxt.speed) * self.lead_s
                 if rem <= need + v * self.dt / 2.0:  # the nearest tick: off by < v dt / 2
                     engine.velocity(nxt.speed * hx, nxt.speed * hy)
                     self.phase = "brake"

@@ -320,6 +320,7 @@ class Navigate(MotionLeaf):
             cache=self.turns,
             lag_s=run.robot.wheels.motor_lag_s,
             room=room,
+            shaper=run.engine.shaper if run.engine.profile == "slosh" else None,
         )
         self._share(odom)  # the guards judge this path, the robot's sweep, not a straight ray
 
