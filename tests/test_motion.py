@@ -265,7 +265,9 @@ def test_move_on_ruckig_profile_boundary_lands():
 
 
 def test_emergency_limits_are_never_gentler_than_the_mission():
-    engine = MotionEngine(Limits(speed=1.0, accel=3.0, jerk=50.0))
+    # the fixed rule (a glass-aware stop may be gentler where the glass needs it,
+    # docs/motion.md#glass-aware-emergency-stops)
+    engine = MotionEngine(Limits(speed=1.0, accel=3.0, jerk=50.0), glass_stops=False)
     assert engine.emergency_limits == Limits(speed=1.0, accel=3.0, jerk=50.0)
     engine.velocity(1.0, 0.0)
     _, state = run(engine, MotionState(), 0.01, steps=10)  # accelerating at 3 m/s²
