@@ -28,10 +28,16 @@ SUB = 4
 #: slosh period (a jerk phase of a whole period leaves no residual of its own, docs/motion.md)
 STOP_ACCELS = (4.0, 3.0, 2.5, 2.0, 1.8, 1.6, 1.4, 1.2, 1.0, 0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3)
 JERK_PHASES = (1.0, 0.5)
+#: commands folded into the glass's state at once (one matrix product per this many ticks)
+BATCH = 64
 
 
 class GlassObserver:
-    """The base's true velocity and the liquid's mode, per axis, driven by the commands."""
+    """The base's true velocity and the liquid's mode, per axis, driven by the commands.
+
+    The commands are kept and folded into the state :data:`BATCH` at a time (and before any
+    prediction), one matrix product for the lot: the observer costs a list append a tick.
+    """
 
     def __init__(self, glass: Glass, lag_s: float) -> None:
         self.glass = glass
@@ -40,8 +46,22 @@ class GlassObserver:
         self._a = np.array([[-1 / tau, 0.0, 0.0], [0.0, 0.0, 1.0], [k / tau, -w * w, -2 * z * w]])
         self._b = np.array([[1 / tau], [0.0], [-k / tau]])
         self.static = glass.static_gain / tau  # rise = eta - static (u - v)
-        self.x = np.zeros((3, 2))  # rows v, eta, eta'; columns x, y
+        self._x = np.zeros((3, 2))  # rows v, eta, eta'; columns x, y
         self._maps: dict[float, tuple] = {}
+        self._pending: list[tuple[float, float]] = []
+        self._pending_dt = 0.0
+        self._batches: dict[tuple[float, int], tuple[np.ndarray, np.ndarray]] = {}
+
+    @property
+    def x(self) -> np.ndarray:
+        """The state now (rows v, eta, eta'; columns x, y), every command folded in."""
+        self._flush()
+        return self._x
+
+    @x.setter
+    def x(self, value: np.ndarray) -> None:
+        self._pending.clear()
+        self._x = value
 
     def maps(self, dt: float) -> tuple:
         found = self._maps.get(dt)
@@ -51,8 +71,32 @@ class GlassObserver:
         return found
 
     def advance(self, u: tuple[float, float], dt: float) -> None:
-        (phi, gam), _ = self.maps(dt)
-        self.x = phi @ self.x + gam @ np.array([u])
+        """The command ``u`` held for ``dt``."""
+        if dt != self._pending_dt:
+            self._flush()
+            self._pending_dt = dt
+        self._pending.append(u)
+        if len(self._pending) >= BATCH:
+            self._flush()
+
+    def _flush(self) -> None:
+        pending = self._pending
+        if not pending:
+            return
+        dt, k = self._pending_dt, len(pending)
+        found = self._batches.get((dt, k))
+        if found is None:
+            (phi, gam), _ = self.maps(dt)
+            cols = [gam[:, 0]]
+            power = np.eye(3)
+            for _ in range(k - 1):
+                power = phi @ power
+                cols.append(power @ gam[:, 0])
+            found = (phi @ power, np.column_stack(cols[::-1]))  # phi^k; phi^(k-1-i) gam
+            self._batches[(dt, k)] = found
+        phik, stack = found
+        self._x = phik @ self._x + stack @ np.array(pending)
+        pending.clear()
 
     def rise(self, x: np.ndarray, u: np.ndarray) -> float:
         r = x[1] - self.static * (u - x[0])
