@@ -6,7 +6,10 @@ bar, tables, sofas and counters (not its pillars), and the route is the one
 ``docs/missions.md`` teaches for routes: a resume-mode guard over a sequence of ``navigate``
 legs. Odometry drift is on (the robot profile's defaults). Each run reports: success, the
 distance of the robot's *true* final position from its start (home), collisions, e-stops
-and, with guests, the least distance from the robot's rim to a guest's.
+and the social-navigation measures (a recorder reads the simulator's ground truth every tick):
+time to goal (the successful runs' time), e-stops per hour of driving, the least distance from
+the robot's rim to a guest's, and personal-space intrusions -- ticks (and separate episodes) in
+which a guest's rim is within 0.45 m of the robot's while the robot moves.
 
     PYTHONPATH=. python bench/navigate_rooms.py [--rooms 500] [--guests none] [--workers 2]
 
@@ -31,6 +34,68 @@ from machine import machine_line  # noqa: E402
 ROOT = Path(__file__).resolve().parent.parent
 KINDS = ("restaurant", "lounge", "two_rooms", "corridor")
 HOME_M = 0.5
+#: a guest's rim this near the robot's while the robot moves is a personal-space intrusion (m)
+PERSONAL_M = 0.45
+#: the robot moves when its true speed is above this (m/s)
+MOVING_MPS = 0.01
+
+
+class Social:
+    """A recorder of the social-navigation measures, from the simulator's ground truth: the
+    least rim-to-rim distance to a guest, the ticks and episodes of personal-space intrusion
+    (a guest's rim within ``PERSONAL_M`` while moving), and what each e-stop saw."""
+
+    def __init__(self) -> None:
+        self.min_m = math.inf
+        self.intrusion_ticks = 0
+        self.intrusions = 0
+        self.inside = False
+        self.last: tuple[float, float] | None = None
+        self.estops: list[str] = []
+        self.radius = 0.0
+        self.dt = 0.05
+
+    def open(self, run) -> None:  # noqa: ANN001 - the RunView protocol
+        self.radius = run.robot.radius_m
+        self.dt = run.dt
+        self.run = run
+
+    def tick(self, run, record) -> None:  # noqa: ANN001
+        truth = record.truth
+        if truth is None:
+            return
+        here = (truth.x, truth.y)
+        moving = self.last is not None and math.dist(here, self.last) > MOVING_MPS * self.dt
+        self.last = here
+        if "estop" in record.events:
+            belief = run.ctx.pose()
+            self.estops.append(
+                f"t={record.t:.1f} true=({truth.x:.2f},{truth.y:.2f}) belief=({belief[0]:.2f},"
+                f"{belief[1]:.2f}) {run.ctx.guard.last_estop} | "
+                + "; ".join(e for e in record.events if e != "estop")
+            )
+        sim = run.sim
+        if sim is None:
+            return
+        places = sim.guests().places
+        if not len(places):
+            return
+        d = np.hypot(places[:, 0] - truth.x, places[:, 1] - truth.y) - places[:, 2] - self.radius
+        d = d[np.isfinite(d)]
+        if not len(d):
+            return
+        near = float(d.min())
+        self.min_m = min(self.min_m, near)
+        intruding = moving and near < PERSONAL_M
+        if intruding:
+            self.intrusion_ticks += 1
+            if not self.inside:
+                self.intrusions += 1
+        self.inside = intruding
+
+    def close(self, run) -> None:  # noqa: ANN001
+        pass
+
 
 MISSION = """\
 mission: round {seed}
@@ -78,7 +143,8 @@ def one(args: tuple[int, str]) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         text, kind, places = route(seed, guests, Path(tmp))
         mission = waiterbt.load_mission(text)
-        summary = waiterbt.run_mission(mission, seed=seed).as_dict()
+        social = Social()
+        summary = waiterbt.run_mission(mission, seed=seed, recorders=[social]).as_dict()
     tx, ty = summary["true_final_pose"]
     return {
         "seed": seed,
@@ -90,6 +156,10 @@ def one(args: tuple[int, str]) -> dict:
         "estops": summary["estops"],
         "time_s": summary["sim_time_s"],
         "reason": (summary.get("end") or {}).get("reason", ""),
+        "min_guest_m": social.min_m,
+        "intrusion_s": social.intrusion_ticks * social.dt,
+        "intrusions": social.intrusions,
+        "estop_log": social.estops,
     }
 
 
@@ -110,6 +180,7 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--guests", choices=("none", "some", "crowded"), default="none")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--failures", action="store_true", help="list every run not home")
+    parser.add_argument("--estops", action="store_true", help="list what every e-stop saw")
     args = parser.parse_args(argv)
     seeds = range(args.first, args.first + args.rooms)
     with ProcessPoolExecutor(args.workers) as pool:
@@ -128,7 +199,27 @@ def main(argv: list[str] | None = None) -> int:
     print(f"e-stops: {sum(estops)} in {sum(e > 0 for e in estops)} runs")
     times = [r["time_s"] for r in home]
     if times:
-        print(f"time home: median {statistics.median(times):.1f} s")
+        q = np.percentile(times, [25, 75])
+        print(
+            f"time to goal (home runs): median {statistics.median(times):.1f} s "
+            f"(quartiles {q[0]:.1f}-{q[1]:.1f} s)"
+        )
+    hours = sum(r["time_s"] for r in rows) / 3600
+    print(f"e-stops per hour: {sum(estops) / hours:.1f} (over {hours * 60:.0f} min simulated)")
+    near = [r["min_guest_m"] for r in rows if math.isfinite(r["min_guest_m"])]
+    if near:
+        q = np.percentile(near, [5, 50])
+        print(
+            f"least rim distance to a guest: min {min(near):.3f} m, 5th percentile "
+            f"{q[0]:.3f} m, median {q[1]:.3f} m (over {len(near)} runs)"
+        )
+        intr = sum(r["intrusions"] for r in rows)
+        intr_s = sum(r["intrusion_s"] for r in rows)
+        print(
+            f"personal-space intrusions (a guest's rim within {PERSONAL_M} m while moving): "
+            f"{intr} episodes, {intr_s:.0f} s, {intr / hours:.1f} an hour, "
+            f"in {sum(r['intrusions'] > 0 for r in rows)} runs"
+        )
     print("| kind | rooms | home | e-stops | collisions |")
     print("|---|---|---|---|---|")
     for kind in KINDS:
@@ -149,6 +240,10 @@ def main(argv: list[str] | None = None) -> int:
                     f"seed {r['seed']} {r['kind']} {r['places']}: {r['status']}, home "
                     f"{r['home_m']:.2f} m, e-stops {r['estops']}, {r['reason']}"
                 )
+    if args.estops:
+        for r in rows:
+            for line in r["estop_log"]:
+                print(f"seed {r['seed']} {r['kind']} {r['status']}: {line}")
     return 0
 
 
