@@ -36,6 +36,8 @@ KINDS = ("restaurant", "lounge", "two_rooms", "corridor")
 HOME_M = 0.5
 #: a guest's rim this near the robot's while the robot moves is a personal-space intrusion (m)
 PERSONAL_M = 0.45
+#: the trace events in which navigate says why it fails
+REASONS = ("blocked for", "no free path for", "stuck for", "no way round")
 #: the robot moves when its true speed is above this (m/s)
 MOVING_MPS = 0.01
 
@@ -54,6 +56,7 @@ class Social:
         self.estops: list[str] = []
         self.radius = 0.0
         self.dt = 0.05
+        self.why = ""
 
     def open(self, run) -> None:  # noqa: ANN001 - the RunView protocol
         self.radius = run.robot.radius_m
@@ -67,6 +70,9 @@ class Social:
         here = (truth.x, truth.y)
         moving = self.last is not None and math.dist(here, self.last) > MOVING_MPS * self.dt
         self.last = here
+        for e in record.events:  # why navigate gave up (its trace event), the last one
+            if e.startswith("navigate: ") and any(w in e for w in REASONS):
+                self.why = e
         if "estop" in record.events:
             belief = run.ctx.pose()
             self.estops.append(
@@ -155,7 +161,8 @@ def one(args: tuple[int, str]) -> dict:
         "collisions": summary["collisions"],
         "estops": summary["estops"],
         "time_s": summary["sim_time_s"],
-        "reason": (summary.get("end") or {}).get("reason", ""),
+        "reason": (summary.get("end") or {}).get("reason", "")
+        + (f" ({social.why})" if social.why else ""),
         "min_guest_m": social.min_m,
         "intrusion_s": social.intrusion_ticks * social.dt,
         "intrusions": social.intrusions,

@@ -50,6 +50,9 @@ Vec = tuple[float, float]
 REAIM_DEG = 0.5
 #: ... and the corner is still this far away (m)
 REAIM_MIN_M = 0.3
+#: a speed cap lifted by less than this (m/s) does not speed the robot up again: no new
+#: intent every tick for a cap that wavers with the IR's noise
+CAP_RAISE_MPS = 0.03
 #: the liquid is followed this long after a turn when judging its slosh (s)
 SLOSH_AFTER_S = 3.0
 
@@ -207,6 +210,8 @@ class PathFollower:
         self._wait = 0
         self._waited = False
         self.heading: Vec = (1.0, 0.0)
+        #: the speed the follower last asked for along ``heading`` (m/s), for the cap
+        self.asked = 0.0
 
     @property
     def peak_turn_slosh(self) -> float:
@@ -215,6 +220,7 @@ class PathFollower:
     def _aim(self, engine: MotionEngine, belief: Vec, speed: float) -> None:
         self.heading = _unit(belief, self.path[self.leg + 1])
         engine.velocity(speed * self.heading[0], speed * self.heading[1])
+        self.asked = speed
 
     def _reaim(self, engine: MotionEngine, belief: Vec, corner: Vec, speed: float) -> None:
         """At cruising speed, steer at the corner again once the belief is off the line by
@@ -223,13 +229,35 @@ class PathFollower:
         if u[0] * self.heading[0] + u[1] * self.heading[1] < math.cos(math.radians(REAIM_DEG)):
             self.heading = u
             engine.velocity(speed * u[0], speed * u[1])
+            self.asked = speed
 
-    def step(self, engine: MotionEngine, belief: Vec, motion: MotionState) -> bool:
-        """Set this tick's intent; True when the path is done."""
+    def _cap(self, engine: MotionEngine, top: float) -> None:
+        """Honour the speed cap ``top`` (m/s) on the way: slow down to it (the engine's
+        jerk-limited ramp at the mission's limits) when the speed asked for is above it, and
+        speed up again, to what the phase would ask for, once it is lifted."""
+        want = top
+        if self.phase == "brake":
+            want = min(top, self.turns[self.leg + 1].speed)
+        lifted = want > self.asked + CAP_RAISE_MPS or (
+            want > self.asked + 1e-9 and top >= self.limits.speed  # no cap any more
+        )
+        if want < self.asked - 1e-9 or lifted:
+            hx, hy = self.heading
+            engine.velocity(want * hx, want * hy)
+            self.asked = want
+
+    def step(
+        self, engine: MotionEngine, belief: Vec, motion: MotionState, speed_cap: float = math.inf
+    ) -> bool:
+        """Set this tick's intent; True when the path is done. ``speed_cap`` (m/s) is a
+        separate upper bound on the speed asked for (``waiterbt/nav/slowdown.py``: the free
+        distance ahead), applied as ``min()`` with the top and corner speeds."""
         # the odometry lags the commands by the motors' lag: carry the belief that far ahead
         cvx, cvy = motion.velocity
         belief = (belief[0] + cvx * self.lag_s, belief[1] + cvy * self.lag_s)
-        top = self.limits.speed
+        top = min(self.limits.speed, speed_cap)
+        if self.phase in ("cruise", "brake"):  # not in a turn: its blend is one change
+            self._cap(engine, top)
         last = self.leg == len(self.path) - 2
         if self.phase == "start":
             if len(self.path) < 2:
@@ -252,15 +280,22 @@ class PathFollower:
             if self.phase == "cruise":
                 need = self.braking.distance(v, ax * hx + ay * hy, nxt.speed, self.limits)
                 if rem <= need + v * self.dt / 2.0:  # the nearest tick: off by < v dt / 2
-                    engine.velocity(nxt.speed * hx, nxt.speed * hy)
+                    self.asked = min(nxt.speed, top)
+                    engine.velocity(self.asked * hx, self.asked * hy)
                     self.phase = "brake"
             elif last:
                 if engine.reached and math.hypot(vx, vy) < 1e-9:
-                    self.phase = "settle"
+                    near = rem <= self.tolerance_m + 0.05
+                    if near or (top > 0.0 and rem <= REAIM_MIN_M):
+                        self.phase = "settle"
+                    elif top > 0.0:  # stopped short by the speed cap, now lifted: go on
+                        self._aim(engine, belief, top)
+                        self.phase = "cruise"
             elif rem <= max(v, 0.0) * self.dt / 2.0:
                 self.leg += 1
                 w = _unit(self.path[self.leg], self.path[self.leg + 1])
-                engine.velocity(nxt.speed * w[0], nxt.speed * w[1])
+                self.asked = min(nxt.speed, top)
+                engine.velocity(self.asked * w[0], self.asked * w[1])
                 self.heading = w
                 self.phase = "corner"
         if self.phase == "corner" and engine.reached:

@@ -181,7 +181,14 @@ class EstopGuard(Leaf):
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
-        self.rule = ClearRule(self.run.robot, self.range_m, self.margin_m, self.sensors, self.zones)
+        self.rule = ClearRule(
+            self.run.robot,
+            self.range_m,
+            self.margin_m,
+            self.sensors,
+            self.zones,
+            self.hold_timeout_s if self.mode == "resume" else None,
+        )
         self.run.guard.provide(self.rule)  # random_direction draws by the same rule
 
     def why_blocked(self, vx: float, vy: float) -> Blocked | None:

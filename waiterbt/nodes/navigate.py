@@ -57,8 +57,14 @@ STUCK_WAIT_MAX_S = 8.0
 #: judge
 EXPECTED_SPARE_M = 0.05
 #: held by a guard this long (s), navigate plans round the people seen and offers the guard
-#: that way (docs/navigation.md#the-guard-and-the-planner-share-the-path)
+#: that way (docs/navigation.md#the-guard-and-the-planner-share-the-path) -- unless the guard
+#: has a ``hold_timeout``: then after that long, and the way round is taken when the hold
+#: runs out; the same wait applies to a stop short of something on the path (the speed cap)
 HELD_REPLAN_S = 3.0
+#: paths are planned with this much more clearance (m) where the room allows it: a margin
+#: for the odometry's drift, which puts the walls and tables a few centimetres nearer the
+#: path than planned, where the guard judging the path stopped the robot
+WIDE_SPARE_M = 0.05
 #: no free path, but the IR puts the robot's rim within this of ``gap`` from the place, and
 #: the belief within ``ARRIVED_BELIEF_M``: it is there (m)
 ARRIVED_M = 0.12
@@ -151,6 +157,7 @@ class Navigate(MotionLeaf):
         self.slosh_margin = slosh_margin
         self.blocked_timeout_s = blocked_timeout
         self.planner: PathPlanner | None = None
+        self.wide: PathPlanner | None = None
         self.corridor: Any = None
         self.outlines: Any = None
         self.turns: dict = {}  # corner speeds, kept between paths
@@ -172,6 +179,11 @@ class Navigate(MotionLeaf):
         self.started_estops = 0
         self.stuck = 0
         self.stuck_since: float | None = None
+        #: the path shared with the guards now (its free distance caps the speed)
+        self.shared: Any = None
+        #: stopped short of something on the path by the speed cap, since (mission s)
+        self.capped_since: float | None = None
+        self._bearings: np.ndarray | None = None  # the IR's bearings (rad)
 
     def planner_static(self) -> PathPlanner:
         """The map's own planner (without the people seen now), built once."""
@@ -184,6 +196,17 @@ class Navigate(MotionLeaf):
             self.planner = PathPlanner(self.nav_map.world, inflate, shortcut_m=SHORTCUT_M)
             self.outlines = map_outlines(self.nav_map)
         return self.planner
+
+    def planner_wide(self) -> PathPlanner:
+        """The map's planner with ``WIDE_SPARE_M`` more clearance, built once: tried first,
+        so that a path keeps the odometry's drift off what the guards judge where the room
+        allows it (``docs/navigation.md#the-guard-and-the-planner-share-the-path``)."""
+        if self.wide is None:
+            from waiterbt.nav.planner import SHORTCUT_M, PathPlanner
+
+            inflate = self.planner_static().inflate_m + WIDE_SPARE_M
+            self.wide = PathPlanner(self.nav_map.world, inflate, shortcut_m=SHORTCUT_M)
+        return self.wide
 
     def planning_clearance(self) -> float:
         """The clearance the planner keeps (m): ``clearance``, and never less than the widest
@@ -205,7 +228,7 @@ class Navigate(MotionLeaf):
         run = self.run
         if run.obs is None:
             return static
-        here = self.nav_map.to_map(run.pose())
+        here = self._to_map(run.pose())
         bearings = np.radians(np.asarray(run.robot.ir.bearings_deg, dtype=float))
         people = unexplained_echoes(
             self.outlines, here, run.obs.ranges, bearings, run.robot.radius_m, EXPLAINED_M
@@ -218,6 +241,7 @@ class Navigate(MotionLeaf):
 
     def initialise(self) -> None:
         self.held_since = None
+        self.capped_since = None
         self.no_path_since = None
         self.follower = None
         self.closing = False
@@ -254,7 +278,7 @@ class Navigate(MotionLeaf):
                 return
         nav_map = self.nav_map
         planner = self._planner()
-        here = nav_map.to_map(run.pose())
+        here = self._to_map(run.pose())
         from waiterbt.nav.goals import goal_candidates
         from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
         from waiterbt.robot.corridor import Corridor
@@ -264,8 +288,13 @@ class Navigate(MotionLeaf):
         ranges = run.obs.ranges if run.obs is not None else ()
         path = None
         goals = goal_candidates(nav_map, planner, self.to, self.side, here, self.gap_m, run.robot)
+        wide = self.planner_wide() if planner is self.planner_static() else None
         for goal in goals[:TRIES]:
-            path = planner.plan(here, goal)
+            path = None
+            if wide is not None and wide.is_free(goal):
+                path = wide.plan(here, goal)  # wider of the map where the room allows
+            if path is None:
+                path = planner.plan(here, goal)
             if path is not None and not first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
                 path = None  # it would start straight at someone the IR sees close by
             if path is not None:
@@ -305,8 +334,13 @@ class Navigate(MotionLeaf):
         else:
             self.no_path_since = None
             run.emit(f"navigate: {len(path) - 1} legs to {self._label()}")
+        self._follow(path)
+
+    def _follow(self, path: list[tuple[float, float]]) -> None:
+        """Start following ``path`` (map frame) and share it with the guards."""
+        run = self.run
         glass = Glass.from_config(run.robot.glass)
-        odom = [nav_map.to_odometry(p) for p in path]
+        odom = [self._to_odom(p) for p in path]
         self.follower = PathFollower(
             odom,
             run.engine.limits,
@@ -319,14 +353,27 @@ class Navigate(MotionLeaf):
         )
         self._share(odom)  # the guards judge this path, the robot's sweep, not a straight ray
 
+    def replan_after_s(self) -> float:
+        """How long a hold (or a stop short of something on the path) lasts before navigate
+        plans a way round: the guards' ``hold_timeout`` if one has it, else
+        ``HELD_REPLAN_S``."""
+        timeouts = [r.hold_timeout_s for r in self.run.guard.clear_rules() if r.hold_timeout_s]
+        return min(timeouts) if timeouts else HELD_REPLAN_S
+
     def update(self) -> Status:
+        from waiterbt.bt.hold import HoldState
+
         run = self.run
-        if run.guard.hold.held:
+        hold = run.guard.hold
+        if hold.held:
             now = run.clock.now()
             if self.held_since is None:
                 self.held_since = now
                 self.offered = False
-            elif not self.offered and now - self.held_since >= HELD_REPLAN_S - 1e-9:
+            if hold.state is HoldState.ABORTED:
+                return self._hold_ran_out(now - self.held_since)
+            timeouts = [r.hold_timeout_s for r in run.guard.clear_rules() if r.hold_timeout_s]
+            if not timeouts and not self.offered and now - self.held_since >= HELD_REPLAN_S - 1e-9:
                 self.offered = True
                 self._offer_way_round()
             if now - self.held_since >= self.blocked_timeout_s - 1e-9:
@@ -336,6 +383,27 @@ class Navigate(MotionLeaf):
         else:
             self.held_since = None
         return super().update()
+
+    def _hold_ran_out(self, held_s: float) -> Status:
+        """The guard's ``hold_timeout`` ran out: plan round the people seen (the echoes the
+        map does not explain, as temporary obstacles) and take that way if it starts clear,
+        else fail, saying so (``docs/navigation.md#held-by-someone-in-the-way-a-way-round``)."""
+        run = self.run
+        grant = self._grant
+        if grant is not None:
+            grant.check()  # takes the aborted hold: released, so this node may move again
+        path = self._way_round()
+        if path is None:
+            run.emit(f"navigate: held for {held_s:.0f} s: no way round to {self._label()}")
+            self.feedback_message = "held: no way round"
+            return Status.FAILURE
+        run.emit(f"navigate: held for {held_s:.0f} s: a way round to {self._label()}")
+        self.held_since = None
+        self.aside = self.closing = False
+        self.no_path_since = None
+        self.planned_at = run.clock.now()
+        self._follow(path)
+        return Status.RUNNING
 
     def progress(self) -> Status:
         if self.closing:  # the last short move (or stop) at the place: done once at rest
@@ -358,7 +426,23 @@ class Navigate(MotionLeaf):
             if now - self.planned_at >= REPLAN_S - 1e-9:
                 self.command()
             return Status.RUNNING
-        if self.follower.step(run.engine, run.pose(), run.motion):
+        cap = self._speed_cap()
+        if cap == 0.0 and not run.moving():
+            # stopped short of something on the path: wait, then plan a way round it
+            if self.capped_since is None:
+                self.capped_since = now
+                run.emit(f"navigate: stopped short of something on the way to {self._label()}")
+            waited = now - self.capped_since
+            if waited >= self.blocked_timeout_s - 1e-9:
+                run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
+                self.feedback_message = "blocked: something on the path"
+                return Status.FAILURE
+            if waited >= self.replan_after_s() - 1e-9 and now - self.planned_at >= REPLAN_S - 1e-9:
+                self.command()  # plans round the people seen now
+                return Status.RUNNING
+        elif cap > 0.0:
+            self.capped_since = None
+        if self.follower.step(run.engine, run.pose(), run.motion, cap):
             if self.aside:  # stepped aside: plan again from here
                 self.command()
                 return Status.RUNNING
@@ -371,26 +455,36 @@ class Navigate(MotionLeaf):
         clear, share it through the grant. The guard judges the shared path when it decides
         to release (``waiterbt/bt/hold.py``), so a way round the person lets it resume, and
         the leaf, released, plans that way (trace: ``navigate: held: a way round``)."""
+        path = self._way_round()
+        if path is not None:
+            self.run.emit(f"navigate: held: a way round to {self._label()}")
+            self._share([self._to_odom(p) for p in path])
+
+    def _way_round(self) -> list[tuple[float, float]] | None:
+        """A path (map frame) round the people seen now that starts clear, or None (nobody
+        the map does not know is seen, or no such path)."""
         from waiterbt.nav.goals import goal_candidates
         from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
+        from waiterbt.robot.corridor import Corridor
 
         run = self.run
-        if run.obs is None or self.corridor is None:
-            return
+        if run.obs is None:
+            return None
+        if self.corridor is None:
+            self.corridor = Corridor(run.robot)
         planner = self._planner()
         if planner is self.planner_static():
-            return  # nobody the map does not know: nothing to plan round
+            return None  # nobody the map does not know: nothing to plan round
         nav_map = self.nav_map
-        here = nav_map.to_map(run.pose())
+        here = self._to_map(run.pose())
         goals = goal_candidates(nav_map, planner, self.to, self.side, here, self.gap_m, run.robot)
         for goal in goals[:TRIES]:
             path = planner.plan(here, goal)
             if path is not None and first_leg_clear(
                 self.corridor, run.obs.ranges, path, CLEAR_START_M
             ):
-                run.emit(f"navigate: held: a way round to {self._label()}")
-                self._share([nav_map.to_odometry(p) for p in path])
-                return
+                return path
+        return None
 
     def _wait_out_detour(
         self, planner: PathPlanner, here: tuple[float, float], path: list[tuple[float, float]]
@@ -428,7 +522,7 @@ class Navigate(MotionLeaf):
         place = self.nav_map.place(self.to) if isinstance(self.to, str) else None
         if place is None or place.black or run.obs is None:
             return None
-        here = self.nav_map.to_map(run.pose())
+        here = self._to_map(run.pose())
         px, py = _nearest_on(place, here)
         dx, dy = px - here[0], py - here[1]
         d = math.hypot(dx, dy)
@@ -510,6 +604,46 @@ class Navigate(MotionLeaf):
         end = (bx + off * u[0], by + off * u[1])
         self._share([(bx, by), end], closing=True, expected_m=abs(off) + EXPECTED_SPARE_M)
 
+    def _to_map(self, odom: tuple[float, float]) -> tuple[float, float]:
+        return self.nav_map.to_map(odom)
+
+    def _to_odom(self, p: tuple[float, float]) -> tuple[float, float]:
+        return self.nav_map.to_odometry(p)
+
+    def _speed_cap(self) -> float:
+        """The speed cap (m/s) from the free distance along the shared path, the least over
+        the guards' corridor rules (``waiterbt/nav/slowdown.py``); ``inf`` when nothing is
+        on it, or while closing on the place (a short rest-to-rest move)."""
+        run = self.run
+        swept = self.shared
+        if swept is None or run.obs is None or self.closing:
+            return math.inf
+        from waiterbt.nav.people import unexplained_mask
+        from waiterbt.nav.slowdown import speed_cap
+
+        pose = run.pose()
+        ranges = run.obs.ranges
+        if self._bearings is None:
+            self._bearings = np.radians(np.asarray(run.robot.ir.bearings_deg, dtype=float))
+        here = self._to_map(pose)
+        self.planner_static()  # the map's outlines
+        mask = unexplained_mask(
+            self.outlines, here, ranges, self._bearings, run.robot.radius_m, EXPLAINED_M
+        )
+        if not mask.any():
+            return math.inf  # nobody the map does not know: the path keeps off the rest
+        # only the people: what the map explains the planner keeps off the path already
+        people = tuple(r if m else math.inf for r, m in zip(ranges, mask))
+        cap = math.inf
+        lag = run.robot.wheels.motor_lag_s
+        for rule in run.guard.clear_rules():
+            if rule.sensors != "corridor":
+                continue
+            free = rule.free_along(people, pose, swept)
+            if free == free:  # NaN (no data): the guard's to judge
+                cap = min(cap, speed_cap(free, rule.range_m, run.engine.limits, lag, run.dt_s))
+        return cap
+
     def _share(
         self,
         odom: list[tuple[float, float]] | None,
@@ -518,6 +652,7 @@ class Navigate(MotionLeaf):
     ) -> None:
         """Share the path followed now (odometry frame; None: none) with the guards."""
         grant = self._grant
+        self.shared = None
         if grant is None:
             return
         if odom is None:
@@ -535,10 +670,11 @@ class Navigate(MotionLeaf):
                 shape = self.nav_map.place(self.to)
                 coords = list(outline_geometry(shape, 16).coords) if shape is not None else []
                 self.place_outline = tuple(
-                    self.nav_map.to_odometry((float(px), float(py))) for px, py in coords
+                    self._to_odom((float(px), float(py))) for px, py in coords
                 )
             outline = self.place_outline
-        grant.share(SweptPath(tuple(odom), place, outline, expected_m if outline else 0.0))
+        self.shared = SweptPath(tuple(odom), place, outline, expected_m if outline else 0.0)
+        grant.share(self.shared)
 
     def terminate(self, new_status: Status) -> None:
         if self._grant is not None:

@@ -315,8 +315,12 @@ class ClearRule:
         margin_m: float = 0.05,
         sensors: str = "corridor",
         zones: Sequence[tuple[float, float, float, float]] = (),
+        hold_timeout_s: float | None = None,
     ):
         self.range_m = range_m
+        #: the guard's ``hold_timeout`` (s; None: none): after a hold (or a stop short of
+        #: something on the path) this long, ``navigate`` plans a way round before it fails
+        self.hold_timeout_s = hold_timeout_s
         self.margin_m = margin_m
         self.sensors = sensors
         self.radius_m = robot.radius_m
@@ -324,6 +328,9 @@ class ClearRule:
         self.corridor = Corridor(robot)
         self.zones = tuple(zones)
         self._pairs: dict[float, tuple[int, int]] = {}
+        #: the last free distance along a shared path: (ranges, path, pose, metres), so the
+        #: leaf's speed cap (``waiterbt/nav/slowdown.py``) reads it without measuring again
+        self.path_free: tuple[Sequence[float], SweptPath, Vec, float] | None = None
 
     def blocked(
         self,
@@ -374,6 +381,7 @@ class ClearRule:
         corridor, margin = self.corridor, self.margin_m
         path = swept.ahead(pose)
         ahead, sensor = corridor.along_path(ranges, path, margin, outline, explained)
+        self.path_free = (ranges, swept, pose, ahead)
         if math.isnan(ahead):
             return Blocked(math.nan, "no IR data")
         if ahead < self.range_m:
@@ -397,6 +405,21 @@ class ClearRule:
             if limit < self.range_m:
                 return Blocked(limit, f"keep-out box {index}")
         return None
+
+    def free_along(self, ranges: Sequence[float], pose: Vec, swept: SweptPath) -> float:
+        """The free distance (m) along the shared path ``swept`` from ``pose`` (as the guard
+        judges it: the disc plus ``margin``, the place's own echoes left out); the guard's
+        own measure of this tick when it has made one."""
+        last = self.path_free
+        if last is not None and last[0] is ranges and last[1] is swept and last[2] == pose:
+            return last[3]
+        x, y = pose
+        outline = [(ox - x, oy - y) for ox, oy in swept.outline]
+        ahead, _ = self.corridor.along_path(
+            ranges, swept.ahead(pose), self.margin_m, outline, swept.explained_m
+        )
+        self.path_free = (ranges, swept, pose, ahead)
+        return ahead
 
     def _pair(self, vx: float, vy: float) -> tuple[int, int]:
         heading = math.atan2(vy, vx)

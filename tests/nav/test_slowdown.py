@@ -1,0 +1,117 @@
+"""Slow down before people, e-stop for the unexpected; replan after the hold_timeout
+(docs/navigation.md#slowing-down-before-people)."""
+
+from __future__ import annotations
+
+import math
+import sys
+import tempfile
+from pathlib import Path
+
+import pytest
+
+from waiterbt.motion.limits import Limits, stopping_distance
+from waiterbt.nav.slowdown import SPARE_M, speed_cap
+
+ROOT = Path(__file__).resolve().parents[2]
+LIMITS = Limits(speed=0.3, accel=0.3, jerk=0.5)
+
+MISSION = """\
+mission: slow
+duration: 60
+limits: {{speed: 0.3, accel: 0.3, jerk: 0.5, emergency: {{accel: 1.0, jerk: 5.0}}}}
+world: {world}
+tree:
+  selector:
+    - estop_guard: {{range: 0.3, mode: resume{guard}}}
+    - navigate: {{to: [5.0, {y}]}}
+"""
+
+
+def _mission(tmp_path: Path, world: str, guard: str = "", y: float = 1.5) -> str:
+    (tmp_path / "room.yaml").write_text(world)
+    path = tmp_path / "slow.yaml"
+    path.write_text(MISSION.format(world=tmp_path / "room.yaml", guard=guard, y=y))
+    return str(path)
+
+
+def test_the_cap_stops_in_time_at_the_missions_limits():
+    lag, dt = 0.05, 0.05
+    assert speed_cap(math.inf, 0.3, LIMITS, lag, dt) == math.inf
+    assert speed_cap(2.0, 0.3, LIMITS, lag, dt) == math.inf  # the top speed stops in time
+    assert speed_cap(0.3 + SPARE_M, 0.3, LIMITS, lag, dt) == 0.0
+    caps = [speed_cap(0.3 + SPARE_M + d, 0.3, LIMITS, lag, dt) for d in (0.02, 0.1, 0.2, 0.3)]
+    assert caps == sorted(caps) and 0.0 < caps[1] < LIMITS.speed
+    for d, cap in zip((0.02, 0.1, 0.2, 0.3), caps):
+        if 0.0 < cap < math.inf:  # its gentle stop ends outside the range plus the spare
+            assert stopping_distance(cap, LIMITS.accel, LIMITS.jerk, lag + dt) <= d + 1e-9
+
+
+def test_a_guest_standing_ahead_is_eased_up_to_not_e_stopped_for(run, tmp_path):
+    # a guest stands on the straight way, out of the IR's reach at the start: the robot sees
+    # them from about 1.4 m, slows down at the mission's limits to stop short of the guard's
+    # range, waits, plans round them and arrives. Before: an e-stop at the guard's range (the
+    # emergency limits, 1 m/s^2), then 3 s held, then the way round
+    world = (
+        "room: {width: 6, height: 3}\nrobot: {start: [0.6, 1.5]}\n"
+        "guests:\n  - stand: {at: [3.0, 1.75]}\n"
+    )
+    ran = run(_mission(tmp_path, world), seed=0)
+    s = ran.summary
+    events = [e for row in ran.trace["event"] for e in row.split(";") if e]
+    assert s["status"] == "success" and s["collisions"] == 0
+    assert s["estops"] == 0
+    assert "navigate: stopped short of something on the way to (5 1.5)" in events
+
+
+def test_after_the_guards_hold_timeout_navigate_takes_a_way_round(run, tmp_path):
+    # a guest steps into the way right in front of the robot (an e-stop: unexpected) and
+    # stays. With hold_timeout 5 s the hold runs out after 5 s: navigate plans round the
+    # guest and goes, instead of failing ("held too long", before)
+    world = (
+        "room: {width: 6, height: 3}\nrobot: {start: [0.6, 1.5]}\n"
+        "guests:\n  - stand: {at: [2.2, 1.5], arrive: 4 s}\n"
+    )
+    ran = run(_mission(tmp_path, world, ", hold_timeout: 5 s"), seed=0)
+    s = ran.summary
+    events = [e for row in ran.trace["event"] for e in row.split(";") if e]
+    assert s["estops"] == 1
+    assert "navigate: held for 5 s: a way round to (5 1.5)" in events
+    assert s["status"] == "success" and s["collisions"] == 0
+
+
+def test_a_hold_with_no_way_round_fails_with_its_reason(run, tmp_path):
+    # the same, in a corridor too narrow to pass the guest: FAILURE, saying why
+    world = (
+        "room: {width: 6, height: 1.0}\nrobot: {start: [0.6, 0.5]}\n"
+        "guests:\n  - stand: {at: [2.2, 0.5], arrive: 4 s}\n"
+    )
+    ran = run(_mission(tmp_path, world, ", hold_timeout: 5 s", y=0.5), seed=0)
+    s = ran.summary
+    events = [e for row in ran.trace["event"] for e in row.split(";") if e]
+    assert s["status"] == "failure" and s["collisions"] == 0
+    assert "navigate: held for 5 s: no way round to (5 0.5)" in events
+
+
+@pytest.mark.parametrize(
+    ("seed", "kind", "places"),
+    [(86, "two_rooms", "bar -> t4"), (75, "corridor", "counter 4 -> counter 2")],
+)
+def test_paths_keep_the_drift_off_the_guards_corridor_where_the_room_allows(seed, kind, places):
+    # generated rooms of bench/navigate_rooms.py, drift on. Before, the path passed the divider
+    # wall's end (two rooms 86) or a corridor wall (75) at the planning clearance, 13 cm: the
+    # odometry's few centimetres of drift put the wall in the corridor the guard judges (an
+    # e-stop "on the path at 0.299 m"; in 86 the held leg then failed 7.3 m from home). Now
+    # paths keep WIDE_SPARE_M more where the room allows it
+    sys.path.insert(0, str(ROOT / "bench"))
+    import navigate_rooms
+
+    import waiterbt
+
+    with tempfile.TemporaryDirectory() as tmp:
+        text, got_kind, got_places = navigate_rooms.route(seed, "none", Path(tmp))
+        summary = waiterbt.run_mission(waiterbt.load_mission(text), seed=seed).as_dict()
+    assert (got_kind, got_places) == (kind, places)
+    assert summary["status"] == "success"
+    assert summary["estops"] == 0 and summary["collisions"] == 0
+    assert math.hypot(*summary["true_final_pose"]) < 0.5

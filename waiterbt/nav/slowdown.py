@@ -1,0 +1,61 @@
+"""Slow down before people, e-stop for the unexpected: a speed cap from the free distance.
+
+The e-stop guard brakes at the emergency limits (1 m/s², 5 m/s³ in the shipped missions)
+when something is within its ``range`` on the path the robot will sweep. A guest standing
+ahead on a planned path is no surprise: the IR sees them from 1.45 m. So ``navigate`` caps
+its speed from the free distance along the path it shares with the guards (the same
+:meth:`~waiterbt.robot.corridor.Corridor.along_path` the guard judges by, with the guard's
+margin): the cap is the largest speed from which braking at the *mission's* limits -- the
+jerk-limited ramp every motion uses, the one the slosh margin was chosen for
+(``docs/benchmarks.md``, "The waiter-motion question") -- plus the motors' lag and a tick
+of travel, stops the robot before the free distance shrinks to the guard's range plus
+:data:`SPARE_M`. The robot eases up and stops short of a guest ahead instead of braking
+hard at the range; the guard stays for what the IR did not see coming (a guest stepping
+in, something behind a cone's edge). The follower honours the cap as a separate input
+(``PathFollower.step(..., speed_cap=...)``), applied as ``min()`` with its own corner
+speeds (``docs/navigation.md#slowing-down-before-people``).
+"""
+
+from __future__ import annotations
+
+import math
+
+from waiterbt.motion.limits import Limits, stopping_distance
+
+#: the cap stops the robot this far outside the guard's range (m): the IR's noise, a tick's
+#: travel and a guest's small step
+SPARE_M = 0.12
+#: caps are rounded down to this (m/s), so the follower asks the engine for a new speed only
+#: when the cap has changed by as much
+CAP_STEP_MPS = 0.01
+#: below this cap the robot stops (m/s): creeping at 1 cm/s gets nowhere
+CAP_MIN_MPS = 0.03
+
+
+def speed_cap(free_m: float, range_m: float, limits: Limits, lag_s: float, dt: float) -> float:
+    """The speed cap (m/s) for a free distance ``free_m`` along the path (``inf``: nothing
+    on it) before a guard of ``range_m``: the largest speed whose jerk-limited stop at the
+    mission's ``limits`` (after ``lag_s`` and one tick ``dt``) ends at least ``SPARE_M``
+    outside the range; 0 when even a crawl would not; ``inf`` when nothing is on the path or
+    the top speed already stops in time."""
+    if not math.isfinite(free_m):
+        return math.inf
+    room = free_m - range_m - SPARE_M
+    if room <= 0.0:
+        return 0.0
+
+    def stop(v: float) -> float:
+        return stopping_distance(v, limits.accel, limits.jerk, lag_s + dt)
+
+    top = limits.speed
+    if stop(top) <= room:
+        return math.inf
+    lo, hi = 0.0, top
+    while hi - lo > CAP_STEP_MPS / 4:
+        mid = (lo + hi) / 2.0
+        if stop(mid) <= room:
+            lo = mid
+        else:
+            hi = mid
+    cap = math.floor(lo / CAP_STEP_MPS) * CAP_STEP_MPS
+    return cap if cap >= CAP_MIN_MPS else 0.0
