@@ -52,8 +52,10 @@ class EstopGuard(Leaf):
     for ``clear_for`` seconds, it releases the hold and the interrupted leg resumes towards
     the same target. With ``hold_timeout``, a hold that lasts that long ends the held motion
     node with FAILURE (the hold is released), so a ``retry`` or a ``selector`` above the
-    route can route around what blocks it; without it the runner ends a run that makes no
-    progress for its hold limit with status ``held`` (``docs/outcomes.md``).
+    route can route around what blocks it (``navigate`` first plans a way round the people it
+    sees and takes it, if one starts clear: docs/navigation.md); without it the runner ends
+    a run that makes no progress for its hold limit with status ``held``
+    (``docs/outcomes.md``).
 
     The rule for "blocked" (:class:`~waiterbt.robot.corridor.ClearRule`) is registered on the
     run, so ``random_direction`` draws only among the directions this guard allows.

@@ -83,13 +83,19 @@ class Navigate(MotionLeaf):
     along the path with slosh-limited corner speeds (``slosh_margin`` of the freeboard), and a
     final stop on the goal.
 
+    On the way its speed is capped by the free distance along the path to the people the IR
+    sees (``waiterbt/nav/slowdown.py``): it eases up and stops short of a guest ahead at the
+    mission's limits rather than at the guard's emergency ones, and, stopped so (or held by a
+    guard) for the guard's ``hold_timeout`` (3 s without one), plans a way round them.
+
     RUNNING while on the way (and while an ``estop_guard`` in resume mode holds the robot;
     when the hold is released the path is planned again from where the robot is), and while
     no free path starts clear -- people stand in the way: it waits at rest and plans again
     every second, round the people it sees then; started over by an e-stop where it last
     started, it waits at rest (1, 2, 4, 8 s) before it moves again. SUCCESS at rest on the
     goal. FAILURE when it has been held, found no free path, or been e-stopped at every start
-    like that, for ``blocked_timeout`` seconds.
+    like that, for ``blocked_timeout`` seconds, or when the guard's ``hold_timeout`` ran out
+    and no way round starts clear -- each with its reason in the trace.
     """
 
     TYPE = "navigate"
@@ -387,7 +393,7 @@ class Navigate(MotionLeaf):
     def _hold_ran_out(self, held_s: float) -> Status:
         """The guard's ``hold_timeout`` ran out: plan round the people seen (the echoes the
         map does not explain, as temporary obstacles) and take that way if it starts clear,
-        else fail, saying so (``docs/navigation.md#held-by-someone-in-the-way-a-way-round``)."""
+        else fail, saying so (``docs/navigation.md#the-guard-and-the-planner-share-the-path``)."""
         run = self.run
         grant = self._grant
         if grant is not None:
