@@ -115,3 +115,22 @@ def test_paths_keep_the_drift_off_the_guards_corridor_where_the_room_allows(seed
     assert summary["status"] == "success"
     assert summary["estops"] == 0 and summary["collisions"] == 0
     assert math.hypot(*summary["true_final_pose"]) < 0.5
+
+
+def test_a_step_aside_among_guests_keeps_off_the_walls_the_ir_cannot_see():
+    # generated crowded two rooms 30 (bench/navigate_rooms.py): hemmed in by diners by the
+    # divider, the robot stands inside the clearance; a step aside was checked only against
+    # the IR and the inflated map (any way out goes when the start is inside it), and drove
+    # into the divider's end, straight ahead in the gap between two IR cones (collided after
+    # 238 s). Steps aside now keep the robot's disc off the map
+    sys.path.insert(0, str(ROOT / "bench"))
+    import navigate_rooms
+
+    import waiterbt
+
+    with tempfile.TemporaryDirectory() as tmp:
+        text, kind, _ = navigate_rooms.route(30, "crowded", Path(tmp))
+        summary = waiterbt.run_mission(waiterbt.load_mission(text), seed=30).as_dict()
+    assert kind == "two_rooms"
+    assert summary["collisions"] == 0
+    assert summary["status"] in ("success", "failure")

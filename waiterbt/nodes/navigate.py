@@ -65,6 +65,8 @@ HELD_REPLAN_S = 3.0
 #: for the odometry's drift, which puts the walls and tables a few centimetres nearer the
 #: path than planned, where the guard judging the path stopped the robot
 WIDE_SPARE_M = 0.05
+#: a step aside keeps the robot's disc this far (m) off the map
+TOUCH_SPARE_M = 0.03
 #: no free path, but the IR puts the robot's rim within this of ``gap`` from the place, and
 #: the belief within ``ARRIVED_BELIEF_M``: it is there (m)
 ARRIVED_M = 0.12
@@ -164,6 +166,7 @@ class Navigate(MotionLeaf):
         self.blocked_timeout_s = blocked_timeout
         self.planner: PathPlanner | None = None
         self.wide: PathPlanner | None = None
+        self.touch: PathPlanner | None = None
         self.corridor: Any = None
         self.outlines: Any = None
         self.turns: dict = {}  # corner speeds, kept between paths
@@ -202,6 +205,18 @@ class Navigate(MotionLeaf):
             self.planner = PathPlanner(self.nav_map.world, inflate, shortcut_m=SHORTCUT_M)
             self.outlines = map_outlines(self.nav_map)
         return self.planner
+
+    def planner_touch(self) -> PathPlanner:
+        """The map's free space for the robot's disc plus ``TOUCH_SPARE_M`` only, built
+        once: a step aside must keep off the map even where the robot already stands inside
+        the clearance (among guests), for a wall's end straight ahead lies in the gap
+        between two IR cones and is not seen (a collision in generated two rooms 30)."""
+        if self.touch is None:
+            from waiterbt.nav.planner import PathPlanner
+
+            inflate = self.run.robot.radius_m + TOUCH_SPARE_M
+            self.touch = PathPlanner(self.nav_map.world, inflate)
+        return self.touch
 
     def planner_wide(self) -> PathPlanner:
         """The map's planner with ``WIDE_SPARE_M`` more clearance, built once: tried first,
@@ -330,7 +345,7 @@ class Navigate(MotionLeaf):
                 run.emit(f"navigate: no free path to {self._label()} now")
             from waiterbt.nav.people import escape_path
 
-            path = escape_path(self.corridor, self.planner_static(), ranges, here)
+            path = escape_path(self.corridor, self.planner_touch(), ranges, here)
             if path is None:
                 self.follower = None
                 run.engine.stop("smooth")
