@@ -213,3 +213,48 @@ def test_the_second_trip_loads_only_the_glasses_missing_at_the_bar(run, tmp_path
     assert sum("loaded 2" in e for e in events) == 1
     assert sum("load " in e for e in events) == 1  # the first trip needed no glass
     assert len(s["delivered_slosh_peak_ratios"]) == 8
+
+
+# t1 fenced in: no spot beside it can be reached (its fence 0.65 m from its outline, so the
+# spot navigate drives to, 0.45 m from it, lies inside); t2 is free
+FENCED = """\
+room: {{width: 6, height: 5}}
+robot: {{start: [1, 1]}}
+objects:
+  - box: {{name: bar, at: [3, 4.7], size: [2, 0.6]}}
+  - table: {{name: t1, at: [1.5, 2.6], radius: 0.4}}
+  - table: {{name: t2, at: [4.5, 2.6], radius: 0.4}}
+  - box: {{at: [0.4, 2.6], size: [0.1, 2.3]}}
+  - box: {{at: [2.6, 2.6], size: [0.1, 2.3]}}
+  - box: {{at: [1.5, 3.7], size: [2.3, 0.1]}}
+  - box: {{at: [1.5, 1.5], size: [2.3, 0.1]}}
+orders:
+{orders}
+"""
+
+
+def test_a_table_out_of_reach_does_not_hold_up_the_next_tables_drinks(run, tmp_path):
+    # t1's order is the older and t1 the nearer: the stop order goes there first; its leg
+    # fails, so t2 is served next and t1 tried again after it (before: every try at t1 first)
+    (tmp_path / "room.yaml").write_text(
+        FENCED.format(
+            orders="  - {at: 0 s, table: t1, drinks: 1}\n  - {at: 1 s, table: t2, drinks: 1}"
+        )
+    )
+    mission = MISSION.format(robot=ROBOT).replace("duration: 150", "duration: 240")
+    mission = mission.replace("- deliver: {seconds_per_glass: 1 s}", "- deliver: {tries: 2}")
+    path = tmp_path / "m.yaml"
+    path.write_text(mission)
+    ran = run(str(path), seed=1)
+    s = ran.summary
+    assert s["collisions"] == 0 and not s["spilled"]
+    every = [x for e in ran.trace["event"] if isinstance(e, str) for x in e.split(";")]
+    events = [e for e in every if e.startswith("deliver")]
+    assert events == [
+        "deliver: t1 then t2",
+        "deliver: t1 not reached (to t2 first)",
+        "delivered 1 to t2",
+        "deliver: t1 out of reach",
+    ]
+    log = {table: handed for _, table, _, handed in s["order_log"]}
+    assert log["t1"] is None and log["t2"] is not None

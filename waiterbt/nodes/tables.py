@@ -297,8 +297,10 @@ class Deliver(Leaf):
     (exact up to 4 stops, greedy + 2-opt + relocation beyond; the module docstring), on
     travel times estimated from the map's shortest paths at the mission's limits. Drives to
     each with ``navigate`` (the same planner, follower, clearance, slosh margin and arrival
-    by the IR; ``gap`` from the table's outline, the nearest free side; tried again from
-    where the robot is, round the people it sees then, up to ``tries`` times), stands
+    by the IR; ``gap`` from the table's outline, the nearest free side; a leg that fails
+    puts its table after the other stops still to visit -- people who block one table
+    should not hold up the others' drinks -- and it is tried again from where the robot is
+    then, round the people it sees, up to ``tries`` legs a table), stands
     ``seconds_per_glass`` for each of the table's glasses, then emits ``hand over N to
     TABLE``: the glasses leave the tray (in the simulator: when the robot's rim is within
     0.6 m of the table). An order whose glasses left the tray joins ``orders_done`` and
@@ -342,7 +344,7 @@ class Deliver(Leaf):
         super().__init__(name)
         self.seconds_per_glass = seconds_per_glass
         self.tries = tries
-        self.tried = 0
+        self.tried: dict[str, int] = {}  # table -> legs to it started on this trip
         self.nav_params: dict[str, Any] = {
             "side": "nearest",
             "gap": gap,
@@ -389,7 +391,7 @@ class Deliver(Leaf):
         tables = list(by_table)
         self.stops = []
         self.at_stop = 0
-        self.tried = 0
+        self.tried = {}
         self.failed = False
         self.nav = None
         if not tables:
@@ -428,12 +430,21 @@ class Deliver(Leaf):
 
     def _go(self) -> None:
         self.phase = "go"
-        self.tried += 1
-        self.nav = self._navigate(self.stops[self.at_stop][0])
+        table = self.stops[self.at_stop][0]
+        self.tried[table] = self.tried.get(table, 0) + 1
+        self.nav = self._navigate(table)
+
+    def _defer(self) -> bool:
+        """Put the current stop, whose leg failed, after the other stops still to visit
+        (their order kept): True when there is another stop to go to first."""
+        if self.at_stop >= len(self.stops) - 1:
+            return False
+        stop = self.stops.pop(self.at_stop)
+        self.stops.append(stop)
+        return True
 
     def _next(self) -> Status:
         self.at_stop += 1
-        self.tried = 0
         if self.at_stop < len(self.stops):
             self._go()
             return Status.RUNNING
@@ -452,8 +463,13 @@ class Deliver(Leaf):
             status = self.nav.status
             if status == Status.RUNNING:
                 return Status.RUNNING
-            if status != Status.SUCCESS and self.tried < self.tries:
-                run.emit(f"deliver: {table} not reached; trying again")
+            if status != Status.SUCCESS and self.tried[table] < self.tries:
+                if self._defer():  # the other tables first: the people may have moved on
+                    run.emit(
+                        f"deliver: {table} not reached (to {self.stops[self.at_stop][0]} first)"
+                    )
+                else:
+                    run.emit(f"deliver: {table} not reached; trying again")
                 self._go()  # planned afresh, round the people seen now
                 return Status.RUNNING
             if status != Status.SUCCESS:
