@@ -1,0 +1,198 @@
+"""Where the order-to-table time of a table-service mission goes (docs/benchmarks.md, "Table
+service"): runs the mission seed by seed with a timeline (``waiterbt run --timeline``) and
+splits each delivered order's time, from its placing to its hand-over, into
+
+- ``out``: the robot was away on an earlier trip (``deliver``) when the order was waiting,
+- ``back``: it was driving back to the bar (``navigate`` to the bar),
+- ``idle``: it stood at the bar (``next_orders``) or loaded another trip's glasses,
+- ``load``: its own trip's glasses were filled,
+- ``trip``: from leaving the bar to the hand-over at its table;
+
+and, across all of them, how much of the robot's evening went to each node, how long it was
+held by the e-stop guard (``estop`` to ``resume``), and how often a leg failed:
+
+    python bench/tables_breakdown.py missions/tables.yaml --seeds 0..19 [--world W] \\
+        [--duration 600] [--keep DIR]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from collections import Counter
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+NODES = {"Navigate": "back", "Next Orders": "idle", "Load": "idle", "Deliver": "out"}
+
+
+def spans(timeline: list[dict[str, Any]]) -> list[tuple[str, float, float]]:
+    """(node name, begin s, end s) of every span of the four service nodes."""
+    names = {e["tid"]: e["args"]["name"] for e in timeline if e.get("name") == "thread_name"}
+    wanted = {tid for tid, n in names.items() if n.strip("· ") in NODES}
+    out, open_ = [], {}
+    for e in timeline:
+        tid = e.get("tid")
+        if tid not in wanted or e.get("ph") not in ("B", "E", "i"):
+            continue
+        t = e["ts"] / 1e6
+        if e["ph"] == "i":  # done on its first tick: a span of no length
+            out.append((names[tid].strip("· "), t, t))
+        elif e["ph"] == "B":
+            open_[tid] = t
+        elif tid in open_:
+            out.append((names[tid].strip("· "), open_.pop(tid), t))
+    end = max((e.get("ts", 0) for e in timeline), default=0) / 1e6
+    out += [(names[tid].strip("· "), t0, end) for tid, t0 in open_.items()]
+    return sorted(out, key=lambda s: s[1])
+
+
+def events(timeline: list[dict[str, Any]]) -> list[tuple[float, str]]:
+    return [
+        (e["ts"] / 1e6, e["name"]) for e in timeline if e.get("ph") == "i" and e.get("tid") == 0
+    ]
+
+
+def held(evs: list[tuple[float, str]], end: float) -> list[tuple[float, float]]:
+    out, since = [], None
+    for t, name in evs:
+        if name == "estop" and since is None:
+            since = t
+        elif name == "resume" and since is not None:
+            out.append((since, t))
+            since = None
+    if since is not None:
+        out.append((since, end))
+    return out
+
+
+def overlap(a: float, b: float, intervals: list[tuple[float, float]]) -> float:
+    return sum(max(0.0, min(b, y) - max(a, x)) for x, y in intervals)
+
+
+def analyse(summary: dict[str, Any], timeline: list[dict[str, Any]]) -> dict[str, Any]:
+    sp = spans(timeline)
+    evs = events(timeline)
+    end = summary["sim_time_s"]
+    holds = held(evs, end)
+    by_kind: dict[str, list[tuple[float, float]]] = {}
+    for name, a, b in sp:
+        by_kind.setdefault(name, []).append((a, b))
+    parts: list[dict[str, float]] = []
+    for at, _table, _drinks, handed in summary["order_log"]:
+        if handed is None:
+            continue
+        trip = next((s for s in sp if s[0] == "Deliver" and s[1] <= handed <= s[2] + 1e-6), None)
+        load = (
+            max((s for s in sp if s[0] == "Load" and s[2] <= trip[1] + 1e-6), key=lambda s: s[2])
+            if trip
+            else None
+        )
+        if trip is None or load is None or load[1] < at - 1e-6:
+            # loaded before it was placed (a glass left on the tray): all of it is the trip
+            start = trip[1] if trip else at
+            start = max(start, at)
+            parts.append(
+                {"out": 0.0, "back": 0.0, "idle": 0.0, "load": 0.0, "trip": handed - start}
+                | {"held": overlap(at, handed, holds), "total": handed - at}
+            )
+            continue
+        p = {k: 0.0 for k in ("out", "back", "idle")}
+        for name, intervals in by_kind.items():
+            p[NODES[name]] += overlap(at, load[1], intervals)
+        p["load"] = load[2] - load[1]
+        p["trip"] = handed - trip[1]
+        p["held"] = overlap(at, handed, holds)
+        p["total"] = handed - at
+        parts.append(p)
+    budget = {name: sum(b - a for a, b in intervals) / end for name, intervals in by_kind.items()}
+    counts = Counter()
+    for _t, name in evs:
+        if name == "estop":
+            counts["estops"] += 1
+        elif "not reached" in name:
+            counts["retries"] += 1
+        elif "out of reach" in name:
+            counts["out_of_reach"] += 1
+        elif "stepping aside" in name:
+            counts["step_aside"] += 1
+        elif "; waiting" in name:
+            counts["people_wait"] += 1
+        elif name.startswith("orders:"):
+            counts["trips"] += 1
+    return {
+        "parts": parts,
+        "budget": budget,
+        "held_frac": sum(b - a for a, b in holds) / end,
+        "counts": counts,
+        "summary": summary,
+    }
+
+
+def main() -> None:
+    p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    p.add_argument("mission")
+    p.add_argument("--seeds", default="0..19")
+    p.add_argument("--world")
+    p.add_argument("--duration", default="600")
+    p.add_argument("--keep", type=Path, help="keep each run's timeline and summary here")
+    args = p.parse_args()
+    first, last = (int(x) for x in args.seeds.split(".."))
+    keep = args.keep or Path(tempfile.mkdtemp())
+    keep.mkdir(parents=True, exist_ok=True)
+    results = []
+    for seed in range(first, last + 1):
+        tl, sm = keep / f"{seed}.timeline.json", keep / f"{seed}.summary.json"
+        if not sm.exists():
+            cmd = [sys.executable, "-m", "waiterbt", "run", args.mission, "--seed", str(seed)]
+            cmd += ["--duration", args.duration, "--timeline", str(tl), "--summary", str(sm)]
+            cmd += ["--quiet"] + (["--world", args.world] if args.world else [])
+            subprocess.run(cmd, check=False, env=os.environ, stdout=subprocess.DEVNULL)
+        with sm.open() as f, tl.open() as g:
+            results.append(analyse(json.load(f), json.load(g)))
+    parts = [p for r in results for p in r["parts"]]
+    print(
+        f"{args.mission}, seeds {first}..{last}, {args.duration} s; {len(parts)} delivered orders"
+    )
+    keys = ("out", "back", "idle", "load", "trip", "held", "total")
+    print("order-to-table, s: " + "  ".join(k.ljust(7) for k in keys))
+    for name, fn in (
+        ("mean", np.mean),
+        ("p50", np.median),
+        ("p95", lambda x: np.percentile(x, 95)),
+    ):
+        print(f"{name:>17}: " + "  ".join(f"{fn([p[k] for p in parts]):7.1f}" for k in keys))
+    s = [r["summary"] for r in results]
+    orders = sum(x["orders"] for x in s)
+    due = sum(x["orders_due"] for x in s)
+    print(
+        f"orders {orders}, delivered {sum(x['orders_delivered'] for x in s)}, "
+        f"due {due}, due delivered {sum(x['orders_due_delivered'] for x in s)}"
+    )
+    hours = sum(x["sim_time_s"] for x in s) / 3600
+    print(f"orders/h {sum(x['orders_delivered'] for x in s) / hours:.1f}")
+    budget = Counter()
+    for r in results:
+        budget.update(r["budget"])
+    print(
+        "robot's time: "
+        + ", ".join(f"{k} {100 * v / len(results):.1f} %" for k, v in budget.items())
+        + f"; held by the guard {100 * np.mean([r['held_frac'] for r in results]):.1f} %"
+    )
+    counts = Counter()
+    for r in results:
+        counts.update(r["counts"])
+    print("per hour: " + ", ".join(f"{k} {v / hours:.0f}" for k, v in sorted(counts.items())))
+    print(
+        f"collisions {sum(x['collisions'] for x in s)}, spills {sum(bool(x['spilled']) for x in s)}"
+    )
+
+
+if __name__ == "__main__":
+    main()
