@@ -17,7 +17,7 @@ tree:
             mode: resume
             clear_for: 1 s
             hold_timeout: 5 s  # then the held leg fails and is planned again round them
-            keep_out: [[[5.35, -0.55], [5.85, -0.05]]]  # the speaker
+            keep_out: [[[5.35, -8.55], [5.85, -8.05]]]  # the speaker
         - force_success:  # a trip that failed (a table out of reach): back to the bar
             child:
               sequence:

@@ -258,3 +258,18 @@ def test_a_table_out_of_reach_does_not_hold_up_the_next_tables_drinks(run, tmp_p
     ]
     log = {table: handed for _, table, _, handed in s["order_log"]}
     assert log["t1"] is None and log["t2"] is not None
+
+
+@pytest.mark.parametrize("name", ["ballroom_tables", "ballroom_tables_20", "ballroom_tables_60"])
+def test_the_ballroom_tables_robot_starts_at_its_station_by_the_bar(name):
+    # a restaurant's robot starts the evening at its pick-up place: the first orders do not
+    # wait for a drive across the crowded room (before: it started at (6.0, 0.7), 8.7 m off)
+    from waiterbt.core.shipped import resolve_option
+    from waiterbt.robot.profile import load_robot
+    from waiterbt.sim.serving import BAR_REACH_M
+
+    world = load_world(resolve_option("world", name, "world"))
+    bar = next(o for o in world.solids() if o.name == "bar")
+    radius = load_robot(ROBOT).radius_m
+    assert bar.contains(world.start, radius + BAR_REACH_M)  # load works where it stands
+    assert not bar.contains(world.start, radius + 0.3)  # ... and it stands clear of the bar

@@ -6,7 +6,9 @@
 # restaurant keeps its robot's station clear.
 world: ballroom tables
 room: {width: 12.0, height: 10.0}
-robot: {start: [6.0, 0.7]}
+# The robot starts the evening at its station, the pick-up place at the middle of the bar
+# (where `navigate: {to: bar}` stops, 0.45 m off the bar), as a restaurant's robot does.
+robot: {start: [6.0, 8.7]}
 goals: [[4.25, 3.0], [7.75, 3.0], [4.25, 6.5], [7.75, 6.5], [6.0, 8.3]]
 objects:
   - box: {name: bar, at: [6.0, 9.7], size: [4.0, 0.6]}
