@@ -62,14 +62,16 @@ def fmt(v: dict[str, Any]) -> str:
 
 
 def report(path: Path) -> None:
+    """Each mission's pooled figures (on the seeds both ran, when both did)."""
     from waiterbt.tools.stats import aggregate
 
     rows = read(path)
     by = {m: {r["seed"]: r["summary"] for r in rows if r["mission"] == m} for m in MISSIONS}
-    seeds = sorted(set(by[MISSIONS[0]]) & set(by[MISSIONS[1]]))
+    ran = [m for m in MISSIONS if by[m]]
+    seeds = sorted(set.intersection(*(set(by[m]) for m in ran)))
     durations = sorted({r["duration"] for r in rows})
-    print(f"{len(seeds)} evenings common to both (seeds {seeds[:1]}..{seeds[-1:]}), {durations} s")
-    aggs = {m: aggregate([by[m][s] for s in seeds]) for m in MISSIONS}
+    print(f"{len(seeds)} evenings (seeds {seeds[0]}..{seeds[-1]}), {durations} s")
+    aggs = {m: aggregate([by[m][s] for s in seeds]) for m in ran}
     for m, a in aggs.items():
         curve = a["first_offer_curve"]
         share = a["offered_within_5min"]
@@ -79,16 +81,15 @@ def report(path: Path) -> None:
             f"  median {fmt(a['wait_first_offer_p50_s'])}, p90 {fmt(a['wait_first_offer_p90_s'])}"
         )
         print(f"  within 5 min {100 * share['value']:.1f} % ({100 * lo:.1f}-{100 * hi:.1f} %)")
+        grid, band = curve["grid_s"], curve["survival_ci95"]
+        print(f"  not yet offered at {grid[-1]:.0f} s: {band[-1][0]:.3f}-{band[-1][1]:.3f} (95 %)")
         c, s = a["collided_runs"], a["spilled_runs"]
-        print(f"  collided runs {c}, spilled runs {s}")
-    cocktail, evening = (aggs[m] for m in MISSIONS)
-    mc = cocktail["wait_first_offer_p50_s"]["value"]
-    me = evening["wait_first_offer_p50_s"]["value"]
-    if mc is not None and me is not None:
-        print(f"median ratio evening/cocktail {me / mc:.2f} (bar: at most 0.5)")
-    wc = cocktail["offered_within_5min"]["value"]
-    we = evening["offered_within_5min"]["value"]
-    print(f"5-min share ratio evening/cocktail {we / wc:.2f} (bar: at least 2)")
+        print(f"  runs collided {c['count']}, spilled {s['count']} (Wilson up to {c['ci95'][1]})")
+        e = a["estops_per_hour"]
+        print(
+            f"  e-stops per hour {e['value']:.1f}, guests offered per hour "
+            f"{a['guests_offered_per_hour']['value']:.1f}"
+        )
 
 
 def main() -> None:
