@@ -406,3 +406,89 @@ def test_checker_finds_a_world_loaded_and_sampled_in_place(tmp_path):
 def test_a_world_file_is_loaded_and_sampled_in_one_place():
     hits = [hit for path in sorted(PACKAGE_DIR.rglob("*.py")) for hit in world_samplings(path)]
     assert [hit.split(":")[0] for hit in hits] == ["randomise.py"], hits  # world_of_seed
+
+
+#: the functions that read a mission's files (docs/architecture.md#the-resolved-mission)
+FILE_LOADERS = {
+    "load_mission",
+    "check_mission",
+    "load_runnable",
+    "check_file",
+    "peek_kind",
+    "load_world",
+    "load_map",
+    "world_of_seed",
+    "load_robot",
+    "robot_option",
+    "world_option",
+    "load_file",
+    "load_checked",
+    "read_text",
+}
+#: where they may be called: the layers that define them, the mission layer (which resolves
+#: a mission), the entry points (commands, the API, testing), and the layers that read files
+#: of their own kinds (BT.CPP XML, the live view's reload of an edited file)
+LOADING_ALLOWED = ("core", "robot", "world", "mission", "commands", "interop", "view", "top")
+#: and the two entries below the top layer, for what they are given as a name or a path:
+#: ``RunOptions(robot=..., world=...)`` (the runner reads such an override once; the
+#: commands and ``waiterbt.api`` pass loaded objects) and ``plan_sweep(FILE, worlds=...)``
+#: (the sweep's client, before any run; its workers read nothing)
+ENTRIES = {
+    ("runtime/runner.py", "_robot_of", "robot_option"),
+    ("runtime/runner.py", "_world_of", "world_option"),
+    ("tools/sweep.py", "plan_sweep", "load_mission"),
+    ("tools/sweep.py", "plan_sweep", "world_option"),
+}
+
+
+def loader_calls(path: Path) -> list[tuple[str, str, int]]:
+    """Where ``path`` calls one of :data:`FILE_LOADERS`: (the function it is in, the
+    loader, the line). ``x.read_text()`` is a :class:`~pathlib.Path`'s, not the loader."""
+    found = []
+
+    def visit(node: ast.AST, within: str) -> None:
+        for child in ast.iter_child_nodes(node):
+            if isinstance(child, ast.FunctionDef | ast.AsyncFunctionDef):
+                visit(child, child.name)
+                continue
+            if isinstance(child, ast.Call):
+                func = child.func
+                if isinstance(func, ast.Name):
+                    name = func.id
+                else:
+                    name = getattr(func, "attr", "")
+                    name = "" if name == "read_text" else name
+                if name in FILE_LOADERS:
+                    found.append((within, name, child.lineno))
+            visit(child, within)
+
+    visit(ast.parse(path.read_text(encoding="utf-8")), "")
+    return found
+
+
+def test_checker_finds_a_loader_call(tmp_path):
+    path = tmp_path / "m.py"
+    path.write_text(
+        "def f(p):\n    return world_of_seed(p, 1)\n"
+        "r = profile.load_robot(x)\nv = mission.world\nt = p.read_text()\n"
+    )
+    assert loader_calls(path) == [("f", "world_of_seed", 2), ("", "load_robot", 3)]
+
+
+def test_nothing_after_the_load_reads_a_mission_s_files():
+    # the runner, the tools (sweep, tune, plot, stats), the recorders, the drivers, the nodes
+    # and navigation take the resolved mission (waiterbt/mission/model.py); they never read
+    # its files again
+    top = {"__init__", "__main__", "cli", "api", "testing"}
+    bad = []
+    for path in sorted(PACKAGE_DIR.rglob("*.py")):
+        part = path.relative_to(PACKAGE_DIR).parts[0].removesuffix(".py")
+        if ("top" if part in top else part) in LOADING_ALLOWED:
+            continue
+        where = path.relative_to(PACKAGE_DIR).as_posix()
+        bad += [
+            f"{where}:{line}: {name} in {within or 'the module'}"
+            for within, name, line in loader_calls(path)
+            if (where, within, name) not in ENTRIES
+        ]
+    assert bad == []

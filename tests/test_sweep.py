@@ -299,12 +299,26 @@ def test_bad_seed_ranges(text):
         parse_seeds(text)
 
 
-def test_a_worker_refuses_files_that_differ_from_the_clients(plan):
-    job = plan.jobs[0]
-    path, _ = job.digests[0]
-    forged = RunJob(job.seed, job.mission, job.world, 1.0, ((path, "0" * 64),))
-    outcome = run_job(forged)
-    assert "differs from the client's" in outcome["error"]
+def test_a_worker_needs_no_file_the_job_carries_the_resolved_mission(tmp_path):
+    # the client loads the mission and its world once; a worker that sees neither file
+    # runs the job as `waiterbt run` would have (it reads nothing)
+    world = tmp_path / "w.yaml"
+    world.write_text(RANDOM.read_text())
+    mission = tmp_path / "m.yaml"
+    mission.write_text(COCKTAIL.read_text().replace("world: ballroom", f"world: {world}"))
+    expect = run_mission(load_mission(mission), RunOptions(seed=3, duration_s=1.0)).summary
+    job = plan_sweep(str(mission), [3], duration_s=1.0).jobs[0]
+    mission.unlink()
+    world.unlink()
+    outcome = run_job(job)
+    assert _comparable(outcome["summary"]) == _comparable(expect)
+
+
+def test_a_mission_a_worker_cannot_unpack_is_a_clear_error(plan):
+    # a node type of a plug-in installed on the client only: its module is not there
+    broken = RunJob(0, b"cwaiterbt_plugin_not_here\nNode\n.", 1.0)
+    outcome = run_job(broken)
+    assert "cannot unpack the mission" in outcome["error"]
     assert outcome["exit_code"] == 2
 
 

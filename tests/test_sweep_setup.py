@@ -1,5 +1,6 @@
-"""A sweep's worker loads and checks a job's files once, and a run does no full garbage
-collection before its loop (issue 27: per-run set-up of 200-evening sweeps)."""
+"""A sweep's worker loads no file (the client resolves the mission once and each job carries
+it), and a run does no full garbage collection before its loop (issue 27: per-run set-up of
+200-evening sweeps; issue 22: load once)."""
 
 from __future__ import annotations
 
@@ -9,8 +10,7 @@ from pathlib import Path
 import waiterbt.mission
 from waiterbt.mission import load_mission
 from waiterbt.runtime.runner import RunOptions, run_mission
-from waiterbt.tools import sweep
-from waiterbt.tools.sweep import RunJob, plan_sweep, run_job
+from waiterbt.tools.sweep import plan_sweep, run_job
 
 ROOT = Path(__file__).parent.parent
 COCKTAIL = ROOT / "missions" / "cocktail.yaml"
@@ -26,16 +26,17 @@ def _counting_loads(monkeypatch) -> list[str]:
         return real(path, registry)
 
     monkeypatch.setattr(waiterbt.mission, "load_mission", counting)
-    monkeypatch.setattr(sweep, "_LOADED", {})
     return calls
 
 
-def test_a_worker_loads_the_mission_once_and_each_seed_runs_as_waiterbt_run(monkeypatch):
+def test_a_worker_loads_nothing_and_each_seed_runs_as_waiterbt_run(monkeypatch):
     calls = _counting_loads(monkeypatch)
     plan = plan_sweep(str(COCKTAIL), [3, 4], [str(RANDOM)], duration_s=2.0)
+    assert calls == [str(COCKTAIL)]  # the client loads it, once
     calls.clear()
     got = [run_job(job)["summary"] for job in plan.jobs]
-    assert len(calls) == 1
+    assert calls == []  # the jobs carry the resolved mission
+    assert plan.jobs[0].mission is plan.jobs[1].mission  # pickled once for the world
     mission = load_mission(COCKTAIL)
     for job, summary in zip(plan.jobs, got, strict=True):
         options = RunOptions(seed=job.seed, duration_s=2.0, world=str(RANDOM))
@@ -43,22 +44,6 @@ def test_a_worker_loads_the_mission_once_and_each_seed_runs_as_waiterbt_run(monk
         summary.pop("wall_time_s")
         expect.pop("wall_time_s")
         assert summary == expect
-
-
-def test_a_job_whose_files_changed_loads_them_again(monkeypatch, tmp_path):
-    calls = _counting_loads(monkeypatch)
-    path = tmp_path / "m.yaml"
-    path.write_text(COCKTAIL.read_text().replace("duration: 600", "duration: 1"))
-    first = plan_sweep(str(path), [0]).jobs[0]
-    assert "error" not in run_job(first)
-    path.write_text(path.read_text() + "\n# changed\n")
-    second = plan_sweep(str(path), [0]).jobs[0]
-    assert second.digests != first.digests
-    calls.clear()
-    assert "error" not in run_job(second)
-    assert calls == [str(path.resolve())]
-    stale = RunJob(0, first.mission, None, 1.0, first.digests)
-    assert "differs from the client's" in run_job(stale)["error"]
 
 
 def test_the_loop_does_no_full_collection(monkeypatch):

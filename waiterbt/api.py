@@ -39,6 +39,7 @@ from waiterbt.drivers.simulated import (
 from waiterbt.mission import Mission, build_tree, check_mission, check_mission_text
 from waiterbt.mission import load_mission as _load_file
 from waiterbt.mission import load_mission_text as _load_text
+from waiterbt.mission.resolve import robot_option, world_option
 from waiterbt.nodes.base import Leaf, MotionLeaf
 from waiterbt.nodes.run_context import MissionContext
 from waiterbt.plugins import PluginError, default_registry, driver_names
@@ -248,7 +249,7 @@ class Summary:
 
 
 def _path_or(value: Any, kind: type) -> Any:
-    """A loaded object as is; a path as the ``str`` RunOptions takes; None as None."""
+    """A loaded object as is; a path as a ``str``; None as None; a TypeError otherwise."""
     if value is None or isinstance(value, kind):
         return value
     if isinstance(value, str | Path):
@@ -305,7 +306,17 @@ def run_mission(
         PluginError: a plug-in the run needs is broken.
     """
     if not isinstance(mission, Mission):
-        mission = load_mission(mission)
+        mission = load_mission(mission)  # every file of it read once, here
+    # a world or robot given as a file: read once, here, in the mission's place (a World
+    # object is taken as the run's concrete world, a RobotProfile as its robot)
+    _path_or(world, World)  # a TypeError for anything but a path or the object
+    _path_or(robot, RobotProfile)
+    given_world = world if isinstance(world, World) else None
+    given_robot = robot if isinstance(robot, RobotProfile) else None
+    if isinstance(world, str | Path):
+        mission = mission.with_world(world_option(world, "world"), Path(world))
+    if isinstance(robot, str | Path):
+        mission = mission.with_robot(robot_option(robot, "robot"), Path(robot))
     name = "sim"
     opened: Driver | None = None
     if isinstance(driver, Driver):
@@ -317,9 +328,9 @@ def run_mission(
     options = RunOptions(
         seed=seed,
         duration_s=duration,
-        world=_path_or(world, World),
+        world=given_world,
         driver=name,
-        robot=_path_or(robot, RobotProfile),
+        robot=given_robot,
         realtime=realtime or speed is not None,
         trace=None if trace is None else str(trace),
         summary=None if summary is None else str(summary),
@@ -344,8 +355,9 @@ def sweep(
     """Run a mission file over many seeds (and worlds) in parallel, as ``waiterbt sweep``.
 
     Args:
-        mission: a mission file name, or a :class:`Mission` loaded from a file (its registry,
-            if one was passed to :func:`load_mission`, goes to every worker).
+        mission: a mission file name (loaded once, here), or a :class:`Mission` loaded from a
+            file: the resolved mission -- with its registry, if one was passed to
+            :func:`load_mission` -- goes to every worker, which reads no file.
         seeds: N for seeds 0..N-1, or the seeds themselves.
         worlds: world files; every seed runs in each (default: the mission's world).
         duration: stop each run after this many mission seconds.
@@ -360,19 +372,22 @@ def sweep(
 
     Raises:
         InvalidFile: a mission, world or robot file has errors (checked before any run).
-        UsageError: a mission given as text (workers read files), no seed, bad options.
+        UsageError: a mission given as text (the replay commands name a file), no seed, bad
+            options.
     """
     from waiterbt.tools.sweep import plan_sweep, run_sweep
 
-    registry = None
+    # loaded once, here (a Mission is resolved already); the workers read no file
     if isinstance(mission, Mission):
         if mission.source == "<string>" or not Path(mission.source).is_file():
-            raise UsageError("a sweep needs a mission file (its workers read it)")
-        registry, mission = mission.registry, mission.source
+            raise UsageError("a sweep needs a mission file (its replay commands name it)")
+        loaded = mission
     elif is_mission_text(mission):
-        raise UsageError("a sweep needs a mission file (its workers read it)")
+        raise UsageError("a sweep needs a mission file (its replay commands name it)")
+    else:
+        loaded = load_mission(mission)
     chosen = list(range(seeds)) if isinstance(seeds, int) else list(seeds)
-    plan = plan_sweep(str(mission), chosen, [str(w) for w in worlds], duration, registry)
+    plan = plan_sweep(loaded, chosen, [str(w) for w in worlds], duration)
     return run_sweep(plan, workers, scheduler, None if out is None else str(out))
 
 

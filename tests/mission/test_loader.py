@@ -53,7 +53,7 @@ def test_robot_and_world_paths_are_relative_to_the_mission(tmp_path):
     (tmp_path / "sub").mkdir()
     (tmp_path / "robots").mkdir()
     (tmp_path / "robots" / "r.yaml").write_text("robot: tiny\nmax_speed: 0.05\n")
-    (tmp_path / "w.yaml").write_text("anything: the simulator checks it\n")
+    (tmp_path / "w.yaml").write_text("robot: {start: [1, 1]}\n")  # read with the mission
     m = load_mission(
         write(tmp_path, "mission: paths\nrobot: robots/r.yaml\nworld: w.yaml\ntree: dock\n")
     )

@@ -55,31 +55,31 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if args.trace is None:
         raise UsageError("give a trace (TRACE.csv) or --waits SWEEP.json SWEEP.json")
-    from waiterbt.core.shipped import resolve_option
+    from waiterbt.mission.resolve import world_option
     from waiterbt.record.guest_trace import guests_path_for
-    from waiterbt.robot.profile import load_robot
+    from waiterbt.robot.profile import DEFAULT
     from waiterbt.tools.plot import plot_trace
+    from waiterbt.world.model import World
+    from waiterbt.world.randomise import sample_world
 
     mission = None
     if args.mission:
         from waiterbt.mission import load_mission
 
-        mission = load_mission(args.mission)
+        mission = load_mission(args.mission)  # its files read once, here
+    base: World | None
+    if args.world:
+        base = world_option(args.world, "--world")
+    else:
+        base = mission.world if mission is not None else None
     world = None
-    world_path = (
-        resolve_option("world", args.world, "--world")
-        if args.world
-        else (mission.world_path if mission is not None else None)
-    )
-    if world_path:
-        from waiterbt.world.randomise import world_of_seed
-
+    if base is not None:
         seed = args.seed if args.seed is not None else (mission.seed if mission else 0)
-        world = world_of_seed(world_path, seed)
+        world = sample_world(base, seed)
     guests: Path | None = Path(args.guests) if args.guests else guests_path_for(args.trace)
     if not args.guests and guests is not None and not guests.exists():
         guests = None
-    robot = load_robot(mission.robot_path if mission is not None else None)
+    robot = mission.robot if mission is not None else DEFAULT
     out = plot_trace(
         args.trace,
         args.output,

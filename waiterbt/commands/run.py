@@ -81,6 +81,20 @@ def resolve_files(args: argparse.Namespace) -> None:
         args.robot = str(resolve_option("robot", args.robot, "--robot"))
 
 
+def with_overrides(mission: Any, args: argparse.Namespace) -> Any:
+    """The mission with ``--world`` and ``--robot`` (resolved by :func:`resolve_files`) read
+    once, here, in place of its own (a randomised world is sampled per seed by the run)."""
+    from pathlib import Path
+
+    from waiterbt.mission.resolve import robot_option, world_option
+
+    if args.world:
+        mission = mission.with_world(world_option(args.world, "--world"), Path(args.world))
+    if args.robot:
+        mission = mission.with_robot(robot_option(args.robot, "--robot"), Path(args.robot))
+    return mission
+
+
 def _add_recorder_flags(parser: argparse.ArgumentParser) -> None:
     """A flag per recorder of the registry (``waiterbt/record/registry.py``): the built-ins'
     and every installed plug-in's. A broken plug-in is told when the run starts."""
@@ -118,23 +132,17 @@ def _add_recorder_flags(parser: argparse.ArgumentParser) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    from waiterbt.core.errors import UsageError
-    from waiterbt.mission import load_mission
-    from waiterbt.mission.files import not_a_mission, peek_kind
+    from waiterbt.mission.files import load_runnable
     from waiterbt.runtime.runner import RunOptions, run_mission
 
-    kind = peek_kind(args.mission)
-    if kind not in (None, "mission"):
-        raise UsageError(not_a_mission(args.mission, kind))
-    mission = load_mission(args.mission)
+    mission = load_runnable(args.mission)  # every file of the mission read once, here
     resolve_files(args)
+    mission = with_overrides(mission, args)  # and --world, --robot
     recorders = _recorders(args)
     options = RunOptions(
         seed=args.seed,
         duration_s=args.duration,
-        world=args.world,
         driver=args.driver,
-        robot=args.robot,
         # --speed paces a simulation (a driver of something real always goes as fast as life)
         realtime=args.realtime or args.speed is not None,
         speed=1.0 if args.speed is None else args.speed,

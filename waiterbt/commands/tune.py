@@ -100,7 +100,7 @@ def run(args: argparse.Namespace) -> int:
         target = Path(args.write) if args.write else source.with_suffix(".tuned.yaml")
         if target.exists():
             raise UsageError(f"{target} exists; choose another --write file or use --in-place")
-    mission = load_mission(source)
+    mission = load_mission(source)  # every file of the mission read once, here
     glass = mission_glass(mission, **parse_glass(args.glass or ""))
     accels, jerks = grids(args.steps, mission.profile)
     # a tune takes seconds to minutes: on a terminal, a line says how far it has come
@@ -120,7 +120,7 @@ def run(args: argparse.Namespace) -> int:
         em = mission.emergency
         raise_em = best.accel > em.accel or best.jerk > em.jerk
         emergency = (max(em.accel, best.accel), max(em.jerk, best.jerk)) if raise_em else None
-        text = write_limits(source.read_text(encoding="utf-8"), best.accel, best.jerk, emergency)
+        text = write_limits(mission.text, best.accel, best.jerk, emergency)
         if target.parent.resolve() != source.parent.resolve():
             # elsewhere: the robot, world, map and includes are named relative to the copy
             text = rebase_paths(text, source.parent, target.parent)

@@ -21,12 +21,13 @@ from __future__ import annotations
 
 from pathlib import Path
 
-from waiterbt.core.errors import Diagnostics, InvalidFile, Mark
+from waiterbt.core.errors import Diagnostics, Mark
 from waiterbt.core.params import did_you_mean
 from waiterbt.mission.model import NodeSpec
 from waiterbt.motion.limits import Limits, stopping_distance
 from waiterbt.robot.profile import RobotProfile
-from waiterbt.world.places import NavMap, load_map
+from waiterbt.world.model import World
+from waiterbt.world.places import NavMap
 
 #: Time between a reading below the e-stop range and the first braking command (s).
 ESTOP_LATENCY_S = 0.1
@@ -164,10 +165,18 @@ MAP_NODES = ("navigate", "seek_guest", "guest_ahead")
 
 
 def check_navigation(
-    tree: NodeSpec, map_path: Path | None, robot: RobotProfile, diags: Diagnostics
+    tree: NodeSpec,
+    map_path: Path | None,
+    nav_world: World | None,
+    robot: RobotProfile,
+    diags: Diagnostics,
 ) -> None:
     """Report map-using nodes without a map, and unknown and unreachable places of every
-    ``navigate`` in ``tree``."""
+    ``navigate`` in ``tree``.
+
+    ``map_path`` is the map's file (the ``map:``, else the ``world:``; None: no map) and
+    ``nav_world`` its static objects as the loader read them (None: the file had problems,
+    reported where it was loaded)."""
     users = [n for n in tree.walk() if n.type in MAP_NODES]
     if not users:
         return
@@ -194,10 +203,9 @@ def check_navigation(
     from waiterbt.nav.goals import goal_candidates
     from waiterbt.nav.planner import PathPlanner
 
-    try:
-        nav_map = NavMap(load_map(map_path))
-    except InvalidFile:
+    if nav_world is None:
         return  # the world's own problems are reported where it is loaded
+    nav_map = NavMap(nav_world)
     planners: dict[float, PathPlanner] = {}
     start = nav_map.start
     for node in nodes:

@@ -65,6 +65,8 @@ class Library:
     defines: dict[str, Define] = field(default_factory=dict)
     broken: set[str] = field(default_factory=set)  # errors already reported; skip uses
     loaded: set[Path] = field(default_factory=set)
+    #: the included files read, in order, as diagnostics name them (each read once)
+    files: list[str] = field(default_factory=list)
 
     def collect(self, doc: MarkedMap, file: str, stack: tuple[Path, ...] = ()) -> None:
         """Take the ``include:`` and ``define:`` of ``doc`` (the contents of ``file``)."""
@@ -140,6 +142,7 @@ class Library:
             self._load(shown, stack)
 
     def _load(self, shown: str, stack: tuple[Path, ...]) -> None:
+        self.files.append(shown)
         text = read_text(shown, self.diags)
         if text is None:
             return

@@ -27,6 +27,8 @@ from waiterbt.motion.limits import Limits
 from waiterbt.motion.slosh import Glass, slosh_jerk
 from waiterbt.plugins import default_registry
 from waiterbt.robot.profile import RobotProfile, load_robot
+from waiterbt.world.model import World, load_world
+from waiterbt.world.places import static_map
 
 _POSITIVE: dict[str, Any] = {"min": 0.0, "exclusive_min": True}
 
@@ -147,19 +149,21 @@ def load_mission_text(
 
 
 def check_mission(
-    path: str | Path, registry: Registry | None = None
+    path: str | Path, registry: Registry | None = None, *, text: str | None = None
 ) -> tuple[Mission | None, list[Diagnostic]]:
     """Check the mission at ``path`` without raising on its errors.
 
     Args:
         path: the mission file.
         registry: the node types the mission may use; None: the default registry.
+        text: the file's text when the caller has read it already (so it is read once);
+            None: read it.
 
     Returns:
         The mission (None if it has errors) and every diagnostic, sorted by place, without
         duplicates.
     """
-    return _check(_Loader(str(path), registry, Diagnostics()))
+    return _check(_Loader(str(path), registry, Diagnostics(), read=text))
 
 
 def check_mission_text(
@@ -207,6 +211,7 @@ class _Loader:
         diags: Diagnostics,
         text: str | None = None,
         folder: Path | None = None,
+        read: str | None = None,
     ):
         self.file = file  # the name diagnostics show
         self.given = registry  # kept on the mission (None: the default one)
@@ -214,12 +219,15 @@ class _Loader:
         self.diags = diags
         self.reader = MissionReader(diags)
         self.marks: dict[str, Mark] = {}
-        self.text = text  # None: read the file
+        self.text = text  # mission text; None: the file's (``read``, or read here)
+        self.read = read
         # relative paths resolve against the file's folder, or the text's base
         self.folder = folder if folder is not None else Path(file).parent
 
     def load(self) -> Mission | None:
-        text = self.text if self.text is not None else read_text(self.file, self.diags)
+        text = self.text if self.text is not None else self.read
+        if text is None:
+            text = read_text(self.file, self.diags)
         if text is None:
             return None
         before = len(self.diags.errors)
@@ -247,6 +255,10 @@ class _Loader:
         world_path = self._file(doc, "world")
         map_path = self._file(doc, "map")
         robot = self._robot(robot_path)
+        # each file once: the world, and the map unless it is the world's own file
+        world = self._world(world_path)
+        same = map_path is not None and world_path is not None and _same(map_path, world_path)
+        map_world = world if same else self._world(map_path)
         limits, emergency = self._limits(doc, robot, top)
         library = Library(self.registry, self.diags)
         # a text's includes resolve against its base folder, as if it were a file there
@@ -266,7 +278,13 @@ class _Loader:
         check_tree(tree, limits, emergency, robot, self.marks, self.diags)
         unreadable = ("world" in doc or "map" in doc) and (map_path or world_path) is None
         if robot is not None and not unreadable:  # a bad file is reported already
-            check_navigation(tree, map_path or world_path, robot, self.diags)
+            nav = map_world if map_path is not None else world
+            nav_world = static_map(nav) if nav is not None else None
+            check_navigation(tree, map_path or world_path, nav_world, robot, self.diags)
+        if robot is None or (world_path is not None and world is None):
+            return None  # reported where the file was loaded
+        if map_path is not None and map_world is None:
+            return None
         return Mission(
             name=top["mission"],
             source=self.file,
@@ -285,6 +303,11 @@ class _Loader:
             marks=dict(self.marks),
             registry=self.given,
             map_path=map_path,
+            robot=robot,
+            world=world,
+            map=map_world if map_path is not None else None,
+            includes=tuple(library.files),
+            text=text,
         )
 
     def _mark(self, key: str) -> Mark:
@@ -364,12 +387,28 @@ class _Loader:
             self.diags.error(doc.value_mark(key), found.message, "; ".join(hints) or None)
         return found.path
 
+    def _world(self, path: Path | None) -> World | None:
+        if path is None:
+            return None
+        try:
+            return load_world(path)
+        except InvalidFile as exc:
+            self.diags.items.extend(exc.diagnostics)
+            return None
+
     def _robot(self, path: Path | None) -> RobotProfile | None:
         try:
             return load_robot(path)
         except InvalidFile as exc:
             self.diags.items.extend(exc.diagnostics)
             return None
+
+
+def _same(a: Path, b: Path) -> bool:
+    try:
+        return a.samefile(b)
+    except OSError:
+        return a == b
 
 
 def _used(library: Library, tree: Any, mark: Mark) -> set[str]:

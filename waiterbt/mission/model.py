@@ -1,10 +1,18 @@
-"""The validated form of a mission: :class:`Mission` and its tree of :class:`NodeSpec`."""
+"""The validated form of a mission: :class:`Mission` and its tree of :class:`NodeSpec`.
+
+A :class:`Mission` is the *resolved* mission: loading it (``waiterbt/mission/loader.py``)
+reads each of its files once -- the mission, every include, the robot profile, the world
+and the map -- and keeps what they hold (the tree, ``robot``, ``world``, ``map``) with where
+each was named (:meth:`Mission.parts`). Everything after the load -- the runner, the checks
+of ``waiterbt validate``, ``sweep``, ``tune``, ``plot`` and ``waiterbt.api`` -- takes this
+object and reads no file again (``docs/architecture.md#the-resolved-mission``).
+"""
 
 from __future__ import annotations
 
 import math
 from collections.abc import Iterator, Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -13,6 +21,21 @@ from waiterbt.core.errors import Diagnostic, Mark
 from waiterbt.core.params import ParamMarks
 from waiterbt.motion.limits import Limits
 from waiterbt.motion.seed import SeedProfile  # noqa: F401 - re-exported for missions
+from waiterbt.robot.profile import DEFAULT, RobotProfile
+from waiterbt.world.model import World
+from waiterbt.world.places import static_map
+from waiterbt.world.randomise import sample_world
+
+
+@dataclass(frozen=True)
+class Part:
+    """One file a mission was resolved from: what it is (``mission``, ``include``, ``robot``,
+    ``world``, ``map``), the file, and where the mission named it (its own start for the
+    mission file itself)."""
+
+    kind: str
+    path: str
+    named_at: Mark
 
 
 @dataclass(frozen=True)
@@ -78,6 +101,17 @@ class Mission:
     #: default one (built-ins and installed plug-ins). A sweep sends it to its workers.
     registry: Registry | None = field(default=None, compare=False, repr=False)
     map_path: Path | None = None  # the robot's map (docs/navigation.md); None: the world file
+    #: the resolved parts, each read once by the loader: the robot profile (the built-in
+    #: one without ``robot:``), the world as its file describes it (a randomised one is
+    #: sampled per seed: :meth:`world_for`; None: empty, unbounded) and the ``map:``
+    #: file's world (None: the run's world is the map)
+    robot: RobotProfile = field(default=DEFAULT, compare=False, repr=False)
+    world: World | None = field(default=None, compare=False, repr=False)
+    map: World | None = field(default=None, compare=False, repr=False)
+    #: the included files, in the order they were read (resolved paths as shown)
+    includes: tuple[str, ...] = ()
+    #: the mission file's text as it was read (``waiterbt tune --write`` edits it)
+    text: str = field(default="", compare=False, repr=False)
 
     @property
     def tick_s(self) -> float:
@@ -86,6 +120,44 @@ class Mission:
     def mark(self, key: str) -> Mark:
         """Where top-level ``key`` was written (the file's start if it was not)."""
         return self.marks.get(key, Mark(self.source))
+
+    def world_for(self, seed: int) -> World | None:
+        """The concrete world of ``seed``: the loaded world, sampled if it is randomised (the
+        same seed, the same evening); None for a mission without a world.
+
+        Raises:
+            InvalidFile: a crowd or object that cannot be placed, at its line in the file.
+        """
+        return sample_world(self.world, seed) if self.world is not None else None
+
+    def map_of(self, world: World | None) -> World | None:
+        """The robot's map on a run in ``world``: the ``map:`` file's static objects, else
+        the run's world's (None without either)."""
+        if self.map is not None:
+            return static_map(self.map)
+        return static_map(world) if world is not None else None
+
+    def with_world(self, world: World, path: Path | None = None) -> Mission:
+        """This mission in another world (``waiterbt run --world``, a sweep's ``--world``),
+        loaded once by the caller; the ``map:`` file, if any, stays the map."""
+        return replace(self, world=world, world_path=path)
+
+    def with_robot(self, robot: RobotProfile, path: Path | None = None) -> Mission:
+        """This mission on another robot (``waiterbt run --robot``), loaded by the caller."""
+        return replace(self, robot=robot, robot_path=path)
+
+    def parts(self) -> tuple[Part, ...]:
+        """Every file the mission was resolved from, each once, with where it was named."""
+        out = [Part("mission", self.source, Mark(self.source))]
+        out += [Part("include", path, self.mark("include")) for path in self.includes]
+        for kind, path in (
+            ("robot", self.robot_path),
+            ("world", self.world_path),
+            ("map", self.map_path),
+        ):
+            if path is not None:
+                out.append(Part(kind, str(path), self.mark(kind)))
+        return tuple(out)
 
 
 def _numeric(value: Any) -> bool:

@@ -30,17 +30,17 @@ from typing import Any
 import py_trees
 
 from waiterbt.core.errors import DriverError, MotionError, UsageError
-from waiterbt.core.shipped import resolve_option
 from waiterbt.drivers.base import Driver
 from waiterbt.drivers.simulated import SimulatedDriver, Truth, time_is_simulated
 from waiterbt.mission import Mission, build_tree
+from waiterbt.mission.resolve import robot_option, world_option
 from waiterbt.motion.engine import MotionEngine
 from waiterbt.motion.slosh import Glass
 from waiterbt.nodes.base import MotionLeaf
 from waiterbt.nodes.run_context import MissionContext
 from waiterbt.plugins import driver_class
 from waiterbt.robot.perception import Observation
-from waiterbt.robot.profile import RobotProfile, load_robot
+from waiterbt.robot.profile import RobotProfile
 from waiterbt.runtime.outcome import (
     DEFAULT_SIM_DURATION_S,
     EXIT_CODES,
@@ -54,8 +54,8 @@ from waiterbt.runtime.summary import summarise
 from waiterbt.runtime.transitions import Transition, TransitionLog
 from waiterbt.world.events import Collision, Spill, WorldEvent
 from waiterbt.world.model import World
-from waiterbt.world.places import NavMap, load_map, static_map
-from waiterbt.world.randomise import world_of_seed
+from waiterbt.world.places import NavMap
+from waiterbt.world.randomise import sample_world
 
 __all__ = ["EXIT_CODES", "STOP_TIMEOUT_S", "Run", "RunOptions", "RunResult", "run_mission"]
 
@@ -109,17 +109,20 @@ class RunResult:
 
 
 def _robot_of(value: str | RobotProfile | None, mission: Mission) -> RobotProfile:
+    """The run's robot: an override (a profile, or a name or path read once here), else the
+    mission's, resolved when it was loaded."""
     if isinstance(value, RobotProfile):
         return value
-    return load_robot(resolve_option("robot", value, "robot") if value else mission.robot_path)
+    return robot_option(value) if value else mission.robot
 
 
 def _world_of(value: str | World | None, mission: Mission, seed: int) -> World | None:
+    """The run's world: an override as given (a world, or a name or path read once here and
+    sampled), else the mission's loaded world sampled with the run's seed."""
     if isinstance(value, World):
         return value
-    path = resolve_option("world", value, "world") if value else mission.world_path
     # a randomised world is sampled from the run's seed: the same seed, the same evening
-    return world_of_seed(path, seed) if path else None
+    return sample_world(world_option(value), seed) if value else mission.world_for(seed)
 
 
 def _driver_name(driver: Driver, fallback: str) -> str:
@@ -129,9 +132,8 @@ def _driver_name(driver: Driver, fallback: str) -> str:
 
 def _map_of(mission: Mission, world: World | None) -> NavMap | None:
     """The robot's map: the mission's ``map:`` file, else the run's world's static objects."""
-    if mission.map_path is not None:
-        return NavMap(load_map(mission.map_path))
-    return NavMap(static_map(world)) if world is not None else None
+    found = mission.map_of(world)
+    return NavMap(found) if found is not None else None
 
 
 class Run:

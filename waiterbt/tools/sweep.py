@@ -9,9 +9,11 @@ to a Dask distributed cluster, streams each finished run to the results CSV, and
 
 Every job is run by :func:`run_job` exactly as ``waiterbt run MISSION --seed S [--world W]
 [--duration D]`` runs it: the same :func:`~waiterbt.runtime.runner.run_mission` with the same
-options, so each row's summary equals that command's (``wall_time_s`` aside). Workers read
-the mission, world and robot files at the client's (absolute) paths; each job carries the
-files' SHA-256 digests and a worker whose copy differs refuses the job.
+options, so each row's summary equals that command's (``wall_time_s`` aside). The client
+loads the mission once -- its tree, robot, world, map and includes
+(:class:`~waiterbt.mission.model.Mission`) -- and each world given once; each job carries
+the resolved mission of its world, pickled once per world, and a worker reads no file: it
+unpickles the mission and samples the seed's world from it, as the runner does.
 
 A sweep succeeds (:attr:`SweepResult.exit_code` 0) only when every run does: a run that
 collided, spilled, was held, failed, faulted or ended in any other status but ``success`` or
@@ -21,9 +23,9 @@ collided, spilled, was held, failed, faulted or ended in any other status but ``
 from __future__ import annotations
 
 import csv
-import hashlib
 import multiprocessing
 import os
+import pickle
 import shlex
 import signal
 import time
@@ -31,7 +33,7 @@ from collections.abc import Callable, Iterator, Sequence
 from concurrent.futures import ProcessPoolExecutor, as_completed
 from dataclasses import dataclass, field
 from pathlib import Path
-from typing import IO, Any
+from typing import IO, TYPE_CHECKING, Any
 
 from waiterbt.bt.registry import Registry
 from waiterbt.core.errors import Diagnostics, UsageError, WaiterbtError
@@ -40,6 +42,9 @@ from waiterbt.runtime.outcome import EXIT_CODES
 from waiterbt.runtime.summary import csv_columns, csv_values
 from waiterbt.tools.stats import aggregate
 
+if TYPE_CHECKING:
+    from waiterbt.mission import Mission
+
 #: the results CSV: one row per run, in the order runs finish ("world" empty: the mission's);
 #: the columns come from the summary's fields (waiterbt.runtime.summary.FIELDS)
 CSV_FIELDS = csv_columns()
@@ -47,17 +52,15 @@ CSV_FIELDS = csv_columns()
 
 @dataclass(frozen=True)
 class RunJob:
-    """One run, as sent to a worker: absolute paths and numbers only (picklable)."""
+    """One run, as sent to a worker: the resolved mission (pickled) and numbers only."""
 
     seed: int
-    mission: str
-    world: str | None  # None: the mission's own world
+    #: the resolved mission in the job's world (:class:`~waiterbt.mission.model.Mission`,
+    #: with its registry if one was given), pickled once per world: the jobs of a world
+    #: share the bytes
+    mission: bytes
     duration_s: float | None
-    digests: tuple[tuple[str, str], ...] = ()  # (absolute path, SHA-256) the worker must see
     world_given: str | None = None  # the world as the user wrote it, for the results
-    #: the node types the mission is checked against; None: the worker's default registry
-    #: (built-ins and the plug-ins installed where it runs -- the client's, on this machine)
-    registry: Registry | None = None
 
 
 @dataclass(frozen=True)
@@ -177,114 +180,71 @@ def parse_seeds(text: str) -> list[int]:
 
 
 def plan_sweep(
-    mission_file: str,
+    mission: str | Mission,
     seeds: Sequence[int],
     worlds: Sequence[str] = (),
     duration_s: float | None = None,
     registry: Registry | None = None,
 ) -> SweepPlan:
-    """Check every file and every seed's world; raise InvalidFile/UsageError before any run.
+    """Check the mission, every world and every seed's world; raise InvalidFile/UsageError
+    before any run.
 
-    ``registry`` (default: built-ins and installed plug-ins) is the one the mission is checked
-    against here and, pickled into every job, by each worker.
+    ``mission`` is a mission file (loaded here, once, against ``registry``: default the
+    built-ins and installed plug-ins) or a mission loaded already (its own registry goes
+    with it). Each world given is read once; a randomised one is sampled for every seed.
     """
-    from waiterbt.mission import load_mission
-    from waiterbt.robot.profile import load_robot
-    from waiterbt.world.model import check_start, load_world
+    from waiterbt.mission import Mission, load_mission
+    from waiterbt.mission.resolve import world_option
+    from waiterbt.world.model import check_start
     from waiterbt.world.randomise import sample_world
 
     if duration_s is not None and duration_s <= 0:
         raise UsageError("--duration must be positive")
     if not seeds:
         raise UsageError("--seeds selects no seed")
-    mission = load_mission(mission_file, registry)
-    robot = load_robot(mission.robot_path)
+    loaded = mission if isinstance(mission, Mission) else load_mission(mission, registry)
+    mission_file = mission.source if isinstance(mission, Mission) else mission
     chosen: list[str | None] = list(worlds) or [None]
-    files = [Path(mission_file)] + ([mission.robot_path] if mission.robot_path else [])
-    runs: list[tuple[int, str | None, str | None]] = []  # (seed, world path, world given)
+    jobs: list[RunJob] = []
     for given in chosen:
         # a name is a shipped world; a path is relative to the working directory
-        path = (
-            resolve_option("world", given, "--world") if given is not None else mission.world_path
-        )
-        if path is None:
-            world_arg = None
-        else:
-            files.append(path)
-            base = load_world(path)
+        variant = loaded
+        if given is not None:
+            path = resolve_option("world", given, "--world")
+            variant = loaded.with_world(world_option(path, "--world"), path)
+        base = variant.world
+        if base is not None:
             diags = Diagnostics()
             for seed in seeds if base.randomised else seeds[:1]:
-                check_start(sample_world(base, seed), robot.radius_m, diags)
+                check_start(sample_world(base, seed), variant.robot.radius_m, diags)
                 diags.raise_if_errors()
-            world_arg = str(path.resolve()) if given is not None else None
-        runs += [(seed, world_arg, given) for seed in seeds]
-    digests = tuple((str(p.resolve()), _digest(p)) for p in files)
-    mission_abs = str(Path(mission_file).resolve())
-    jobs = [
-        RunJob(seed, mission_abs, w, duration_s, digests, given, registry)
-        for seed, w, given in runs
-    ]
-    return SweepPlan(mission_file, mission.name, list(seeds), chosen, duration_s, jobs)
-
-
-def _digest(path: Path) -> str:
-    return hashlib.sha256(Path(path).read_bytes()).hexdigest()
+        payload = pickle.dumps(variant, protocol=pickle.HIGHEST_PROTOCOL)
+        jobs += [RunJob(seed, payload, duration_s, given) for seed in seeds]
+    return SweepPlan(mission_file, loaded.name, list(seeds), chosen, duration_s, jobs)
 
 
 # --- one run, in a worker ---------------------------------------------------------------------
 def run_job(job: RunJob) -> dict[str, Any]:
     """Run one job exactly as ``waiterbt run`` would; returns ``{"summary"}`` or ``{"error"}``.
 
-    A file problem on the worker (missing, different from the client's) comes back as an
-    error text rather than an exception, so it crosses process and network boundaries intact.
+    The job's mission is resolved already: the worker reads no file, and the seed's world is
+    sampled from the mission's by the runner, as ``waiterbt run --seed`` does. A problem (a
+    plug-in the worker lacks, a world that cannot be placed) comes back as an error text
+    rather than an exception, so it crosses process and network boundaries intact.
     """
     from waiterbt.runtime.runner import RunOptions, run_mission
 
     try:
-        for path, digest in job.digests:
-            if not Path(path).is_file():
-                raise UsageError(f"{path}: no such file on worker {os.uname().nodename}")
-            if _digest(Path(path)) != digest:
-                raise UsageError(
-                    f"{path} on worker {os.uname().nodename} differs from the client's"
-                )
-        mission, world = _loaded(job)
-        options = RunOptions(seed=job.seed, duration_s=job.duration_s, world=world)
+        try:
+            mission = pickle.loads(job.mission)
+        except (ImportError, AttributeError) as exc:  # a plug-in the client has
+            raise UsageError(
+                f"worker {os.uname().nodename} cannot unpack the mission: {exc}"
+            ) from None
+        options = RunOptions(seed=job.seed, duration_s=job.duration_s)
         return {"summary": run_mission(mission, options).summary}
     except WaiterbtError as exc:
         return {"error": str(exc), "exit_code": exc.exit_code}
-
-
-#: in a worker process: the files of the last sweep's jobs, loaded and checked once, keyed
-#: by the mission, the world and the files' digests (a job whose files differ loads anew)
-_LOADED: dict[tuple[Any, ...], tuple[Any, Any]] = {}
-
-
-def _loaded(job: RunJob) -> tuple[Any, Any]:
-    """The job's mission and its world as ``waiterbt run`` would build them for the seed.
-
-    Loading and checking the mission (its ``navigate`` places plan paths) and loading the
-    world took about a third of a short run's set-up; a sweep runs one mission on a few
-    worlds many times, so each worker does it once per (mission, world, digests) and draws
-    each seed's world from the loaded one, as the runner would (``sample_world``). A job
-    with a registry of its own is loaded afresh each time.
-    """
-    from waiterbt.core.shipped import resolve_option
-    from waiterbt.mission import load_mission
-    from waiterbt.world.model import load_world
-    from waiterbt.world.randomise import sample_world
-
-    key = (job.mission, job.world, job.digests)
-    cached = _LOADED.get(key) if job.registry is None else None
-    if cached is None:
-        mission = load_mission(job.mission, job.registry)
-        path = resolve_option("world", job.world, "world") if job.world else mission.world_path
-        cached = (mission, load_world(path) if path else None)
-        if job.registry is None:
-            _LOADED.clear()  # one sweep at a time: keep only the latest
-            _LOADED[key] = cached
-    mission, base = cached
-    return mission, (sample_world(base, job.seed) if base is not None else None)
 
 
 def _ignore_sigint() -> None:

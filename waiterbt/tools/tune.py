@@ -32,8 +32,7 @@ from waiterbt.drivers.sim import SimDriver
 from waiterbt.mission import Mission
 from waiterbt.motion.limits import Limits
 from waiterbt.motion.slosh import Glass, slosh_jerk
-from waiterbt.robot.profile import RobotProfile, load_robot
-from waiterbt.world.model import load_world
+from waiterbt.robot.profile import RobotProfile
 
 #: simulated seconds a mission without an end (no duration or a roam) is run for when tuning
 ROAM_S = 120.0
@@ -81,7 +80,7 @@ class TuneResult:
 
 def mission_glass(mission: Mission, **override: float) -> Glass:
     """The glass of the mission's robot, with fields overridden (``radius_m=0.045``...)."""
-    glass = Glass.from_config(load_robot(mission.robot_path).glass)
+    glass = Glass.from_config(mission.robot.glass)
     return replace(glass, **override)
 
 
@@ -96,7 +95,7 @@ def trial(
     """Run ``mission`` at ``limits`` in the simulator with ``glass`` on the tray."""
     from waiterbt.runtime.runner import Run, RunOptions
 
-    robot: RobotProfile = load_robot(mission.robot_path)
+    robot: RobotProfile = mission.robot  # resolved when the mission was loaded
     robot = replace(
         robot,
         glass=replace(
@@ -107,7 +106,8 @@ def trial(
             damping=glass.damping,
         ),
     )
-    world = load_world(mission.world_path) if mission.world_path else None
+    # the world as loaded, unsampled, as the search has always given the simulator
+    world = mission.world
     seed = mission.seed if seed is None else seed
     run_mission = replace(mission, limits=limits)
     options = RunOptions(seed=seed, duration_s=duration_s)

@@ -52,7 +52,8 @@ START_CLEAR_M = 0.5
 
 def world_of_seed(path: str | Path, seed: int) -> World:
     """The concrete world of ``seed`` of the world file ``path``: the one place a file's
-    world is loaded and sampled (the runner, the checks, ``plot`` and ``view`` call it).
+    world is loaded and sampled in one go (``view`` calls it; a mission's world is loaded once
+    and sampled per seed: ``Mission.world_for``).
 
     Raises:
         InvalidFile: the file's problems, located, or a crowd that cannot be placed.
