@@ -10,6 +10,7 @@ from pathlib import Path
 import waiterbt.mission
 from waiterbt.mission import load_mission
 from waiterbt.runtime.runner import RunOptions, run_mission
+from waiterbt.tools import sweep
 from waiterbt.tools.sweep import plan_sweep, run_job
 
 ROOT = Path(__file__).parent.parent
@@ -44,6 +45,23 @@ def test_a_worker_loads_nothing_and_each_seed_runs_as_waiterbt_run(monkeypatch):
         summary.pop("wall_time_s")
         expect.pop("wall_time_s")
         assert summary == expect
+
+
+def test_a_worker_unpickles_a_world_s_mission_once(monkeypatch):
+    import pickle
+
+    plan = plan_sweep(str(COCKTAIL), [0, 1, 2], duration_s=0.1)
+    loads: list[int] = []
+    real = pickle.loads
+
+    def counting(data, *args, **kwargs):
+        loads.append(len(data))
+        return real(data, *args, **kwargs)
+
+    monkeypatch.setattr(pickle, "loads", counting)
+    monkeypatch.setattr(sweep, "_UNPACKED", {}, raising=False)
+    assert all("summary" in run_job(job) for job in plan.jobs)
+    assert loads == [len(plan.jobs[0].mission)]  # once for the three seeds
 
 
 def test_the_loop_does_no_full_collection(monkeypatch):

@@ -235,16 +235,31 @@ def run_job(job: RunJob) -> dict[str, Any]:
     from waiterbt.runtime.runner import RunOptions, run_mission
 
     try:
-        try:
-            mission = pickle.loads(job.mission)
-        except (ImportError, AttributeError) as exc:  # a plug-in the client has
-            raise UsageError(
-                f"worker {os.uname().nodename} cannot unpack the mission: {exc}"
-            ) from None
+        mission = _unpacked(job.mission)
         options = RunOptions(seed=job.seed, duration_s=job.duration_s)
         return {"summary": run_mission(mission, options).summary}
     except WaiterbtError as exc:
         return {"error": str(exc), "exit_code": exc.exit_code}
+
+
+#: in a worker: the last job's mission as unpickled, by its bytes (a sweep's jobs of one
+#: world share them): the mission is immutable and each run builds its own tree, driver and
+#: world of the seed from it, so a worker unpickles it once, not once per seed
+_UNPACKED: dict[bytes, Any] = {}
+
+
+def _unpacked(payload: bytes) -> Any:
+    found = _UNPACKED.get(payload)
+    if found is None:
+        try:
+            found = pickle.loads(payload)
+        except (ImportError, AttributeError) as exc:  # a plug-in the client has
+            raise UsageError(
+                f"worker {os.uname().nodename} cannot unpack the mission: {exc}"
+            ) from None
+        _UNPACKED.clear()  # one sweep at a time: keep only the latest
+        _UNPACKED[payload] = found
+    return found
 
 
 def _ignore_sigint() -> None:
