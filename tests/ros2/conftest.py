@@ -19,10 +19,23 @@ ROBOTS = ROOT / "robots"
 NODE = Path(__file__).with_name("robot_node.py")
 
 
-def domain_id() -> int:
-    """A ROS_DOMAIN_ID for this test process, from a range other graphs are unlikely to use."""
-    worker = os.environ.get("PYTEST_XDIST_WORKER", "gw0").lstrip("gw") or "0"
-    return 40 + (int(worker) * 7 + os.getpid()) % 60
+#: the ROS_DOMAIN_IDs the tests take: a range other graphs on the machine are unlikely to use
+DOMAINS = range(40, 100)
+
+
+def domain_id(worker: int | None = None, workers: int | None = None, pid: int | None = None) -> int:
+    """A ROS_DOMAIN_ID for this test process. Worker ``k`` of ``n`` (pytest-xdist's
+    ``PYTEST_XDIST_WORKER`` ``gwK`` and ``PYTEST_XDIST_WORKER_COUNT``) takes the ids of
+    :data:`DOMAINS` that are ``k`` modulo ``n``, so no two workers of one run share a graph;
+    which of them, the process id picks (another run beside this one most likely picks
+    another)."""
+    if worker is None:
+        worker = int(os.environ.get("PYTEST_XDIST_WORKER", "gw0").removeprefix("gw") or 0)
+    if workers is None:
+        workers = int(os.environ.get("PYTEST_XDIST_WORKER_COUNT", "1"))
+    workers = max(1, min(workers, len(DOMAINS)))
+    slots = len(DOMAINS) // workers
+    return DOMAINS[((os.getpid() if pid is None else pid) % slots) * workers + worker % workers]
 
 
 @pytest.fixture(autouse=True)
