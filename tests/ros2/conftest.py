@@ -48,29 +48,64 @@ def ros_graph(monkeypatch: pytest.MonkeyPatch) -> int:
     return domain
 
 
+#: the test robots started in the test running now (their stderr goes to its report on failure)
+STARTED: list[RobotProcess] = []
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo[None]):
+    """A failed test's report shows what its test robots wrote on stderr."""
+    report = yield
+    # (pytest imports this file as ``ros2.conftest``, the tests as ``tests.ros2.conftest``)
+    lists = {id(m.STARTED): m.STARTED for m in _these_modules()}.values()
+    if report.failed:
+        bots = [bot for started in lists for bot in started]
+        for n, bot in enumerate(bots):
+            report.sections.append((f"test robot {n} stderr", bot.stderr_text()))
+    if call.when == "teardown":
+        for started in lists:
+            started.clear()
+    return report
+
+
+def _these_modules() -> list[Any]:
+    names = (__name__, "tests.ros2.conftest")
+    return [sys.modules[n] for n in names if hasattr(sys.modules.get(n), "STARTED")]
+
+
 class RobotProcess:
-    """``tests/ros2/robot_node.py`` in a subprocess; ``stop()`` returns its last state."""
+    """``tests/ros2/robot_node.py`` in a subprocess; ``stop()`` returns its last state. Its
+    stderr goes to a file beside the state (``STATE.stderr``), never to a pipe nobody reads:
+    a node that says much would fill it and stop at its next write."""
 
     def __init__(self, world: Path, profile: Path, state: Path, *options: str):
         self.state_path = state
+        self.stderr_path = state.with_name(state.name + ".stderr")
         env = dict(os.environ)
-        self.proc = subprocess.Popen(
-            [sys.executable, str(NODE), "--world", str(world), "--profile", str(profile),
-             "--state", str(state), *options],
-            env=env,
-            stdout=subprocess.DEVNULL,
-            stderr=subprocess.PIPE,
-            text=True,
-        )  # fmt: skip
+        with self.stderr_path.open("w") as err:
+            self.proc = subprocess.Popen(
+                [sys.executable, str(NODE), "--world", str(world), "--profile", str(profile),
+                 "--state", str(state), *options],
+                env=env,
+                stdout=subprocess.DEVNULL,
+                stderr=err,
+                text=True,
+            )  # fmt: skip
+        STARTED.append(self)
         deadline = time.monotonic() + 20
         while not state.exists():
             if self.proc.poll() is not None or time.monotonic() > deadline:
                 raise RuntimeError(f"the test robot did not start: {self.stop_err()}")
             time.sleep(0.02)
 
+    def stderr_text(self) -> str:
+        """What the node has written on stderr so far."""
+        return self.stderr_path.read_text(errors="replace")
+
     def stop_err(self) -> str:
         self.proc.kill()
-        return self.proc.communicate(timeout=10)[1]
+        self.proc.wait(timeout=10)
+        return self.stderr_text()
 
     def state(self) -> dict[str, Any]:
         return json.loads(self.state_path.read_text())
