@@ -2,8 +2,12 @@
 
 from __future__ import annotations
 
+import fcntl
 import json
+import shutil
 import signal
+import subprocess
+from collections.abc import Sequence
 from pathlib import Path
 
 import pytest
@@ -20,6 +24,30 @@ MISSIONS = ROOT / "missions"
 # would run to the end. Catch it here, so that the children start with the default.
 if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
     signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+def npm_install(folder: Path, packages: Sequence[str], ready: Path, timeout_s: float) -> str | None:
+    """``npm install --prefix FOLDER PACKAGES`` unless ``ready`` is there already: ``None``
+    once it is, else why not (Node.js or npm missing, the install failing). Under a lock on
+    ``FOLDER/.install.lock``, so that the pytest-xdist workers of a run (or two runs) never
+    install into one folder at once: the second waits and finds it ready."""
+    npm = shutil.which("npm")
+    if shutil.which("node") is None or npm is None:
+        return "Node.js and npm are needed"
+    folder.mkdir(parents=True, exist_ok=True)
+    with (folder / ".install.lock").open("w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not ready.exists():
+            try:
+                subprocess.run(
+                    [npm, "install", "--prefix", str(folder), "--no-audit", "--no-fund", *packages],
+                    capture_output=True,
+                    timeout=timeout_s,
+                    check=True,
+                )
+            except (subprocess.SubprocessError, OSError) as exc:
+                return f"npm could not install {' '.join(packages)}: {exc}"
+    return None if ready.exists() else f"npm installed {' '.join(packages)} but {ready} is missing"
 
 
 class Ran:

@@ -18,6 +18,8 @@ from typing import Any
 
 import pytest
 
+from tests.conftest import npm_install
+
 ROOT = Path(__file__).resolve().parents[2]
 SCHEMA = ROOT / "docs/schema/mission.schema.json"
 PACKAGE = "yaml-language-server@1"
@@ -27,23 +29,11 @@ TALK_TIMEOUT_S = 60
 
 @pytest.fixture(scope="module")
 def server_js(request) -> Path:
-    node, npm = shutil.which("node"), shutil.which("npm")
-    if node is None or npm is None:
-        pytest.skip("Node.js and npm are needed to run yaml-language-server")
     folder = Path(request.config.cache.mkdir("yaml-language-server"))
     script = folder / "node_modules/yaml-language-server/bin/yaml-language-server"
-    if not script.is_file():
-        try:
-            subprocess.run(
-                [npm, "install", "--prefix", str(folder), "--no-audit", "--no-fund", PACKAGE],
-                capture_output=True,
-                timeout=INSTALL_TIMEOUT_S,
-                check=True,
-            )
-        except (subprocess.SubprocessError, OSError) as exc:
-            pytest.skip(f"npm could not install {PACKAGE}: {exc}")
-    if not script.is_file():
-        pytest.skip(f"npm installed {PACKAGE} but {script} is missing")
+    why_not = npm_install(folder, [PACKAGE], script, INSTALL_TIMEOUT_S)
+    if why_not:
+        pytest.skip(why_not)
     return script
 
 
