@@ -12,14 +12,13 @@ from __future__ import annotations
 
 import json
 import os
-import re
-import shutil
-import signal
 import subprocess
-import sys
 from pathlib import Path
 
 import pytest
+
+from tests.conftest import npm_install
+from tests.record.live_helpers import live_run
 
 pytest.importorskip("foxglove")
 
@@ -37,47 +36,22 @@ INSTALL_TIMEOUT_S = 300
 
 @pytest.fixture(scope="module")
 def node_modules(request) -> Path:
-    node, npm = shutil.which("node"), shutil.which("npm")
-    if node is None or npm is None:
-        pytest.skip("Node.js and npm are needed to run the Foxglove client")
     folder = Path(request.config.cache.mkdir("foxglove-client"))
     modules = folder / "node_modules"
-    if not (modules / "@foxglove" / "rosmsg2-serialization").is_dir():
-        try:
-            subprocess.run(
-                [npm, "install", "--prefix", str(folder), "--no-audit", "--no-fund", *PACKAGES],
-                capture_output=True,
-                timeout=INSTALL_TIMEOUT_S,
-                check=True,
-            )
-        except (subprocess.SubprocessError, OSError) as exc:
-            pytest.skip(f"npm could not install the Foxglove client: {exc}")
+    ready = modules / "@foxglove" / "rosmsg2-serialization"
+    why_not = npm_install(folder, PACKAGES, ready, INSTALL_TIMEOUT_S)
+    if why_not:
+        pytest.skip(f"the Foxglove client: {why_not}")
     return modules
 
 
 def test_the_open_source_foxglove_client_decodes_every_channel(tmp_path, node_modules):
-    proc = subprocess.Popen(
-        [sys.executable, "-m", "waiterbt", "run", str(ROOT / "missions" / "cocktail.yaml"),
-         "--live", "0", "--speed", "1", "--duration", "120", "--quiet"],
-        cwd=ROOT, env={**os.environ, "PYTHONPATH": str(ROOT)},
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
-    )  # fmt: skip
-    try:
-        line = proc.stderr.readline() if proc.stderr else ""
-        match = re.match(r"live: (ws://127\.0\.0\.1:\d+) ", line)
-        assert match, line
+    with live_run(speed="1") as url:
         done = subprocess.run(
-            ["node", str(CLIENT), match.group(1), "5"],
+            ["node", str(CLIENT), url, "5"],
             env={**os.environ, "NODE_PATH": str(node_modules)},
             capture_output=True, text=True, timeout=60,
         )  # fmt: skip
-    finally:
-        proc.send_signal(signal.SIGINT)
-        try:
-            proc.wait(timeout=20)
-        finally:
-            if proc.poll() is None:
-                proc.kill()
     assert done.returncode == 0, done.stderr
     out = json.loads(done.stdout)
     assert out["protocol"] == "foxglove.websocket.v1"
