@@ -26,6 +26,23 @@ if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
     signal.signal(signal.SIGINT, signal.default_int_handler)
 
 
+def pytest_configure(config: pytest.Config) -> None:
+    # (pytest-xdist registers it too; a run without it still knows the mark)
+    config.addinivalue_line("markers", "xdist_group(name): run these tests on one worker")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Under pytest-xdist's ``--dist loadgroup`` (README.md's test command), a module whose
+    tests share a module-scoped fixture (the README's commands run once, a recording made
+    once) runs on one worker, so that the fixture is built once, not once per worker; every
+    other test goes to whichever worker is free."""
+    for item in items:
+        info = getattr(item, "_fixtureinfo", None)
+        defs = info.name2fixturedefs.values() if info is not None else ()
+        if any(d and d[-1].scope == "module" for d in defs):
+            item.add_marker(pytest.mark.xdist_group(item.module.__name__ if item.module else ""))
+
+
 def npm_install(folder: Path, packages: Sequence[str], ready: Path, timeout_s: float) -> str | None:
     """``npm install --prefix FOLDER PACKAGES`` unless ``ready`` is there already: ``None``
     once it is, else why not (Node.js or npm missing, the install failing). Under a lock on
