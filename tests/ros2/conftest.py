@@ -48,6 +48,8 @@ def ros_graph(monkeypatch: pytest.MonkeyPatch) -> int:
     return domain
 
 
+#: how much of a test robot's stderr a failed test's report shows (its end)
+SHOWN = 20_000
 #: the test robots started in the test running now (their stderr goes to its report on failure)
 STARTED: list[RobotProcess] = []
 
@@ -61,7 +63,9 @@ def pytest_runtest_makereport(item: pytest.Item, call: pytest.CallInfo[None]):
     if report.failed:
         bots = [bot for started in lists for bot in started]
         for n, bot in enumerate(bots):
-            report.sections.append((f"test robot {n} stderr", bot.stderr_text()))
+            said = bot.stderr_text()
+            cut = f"(the last {SHOWN} of {len(said)} characters)\n" if len(said) > SHOWN else ""
+            report.sections.append((f"test robot {n} stderr", cut + said[-SHOWN:]))
     if call.when == "teardown":
         for started in lists:
             started.clear()

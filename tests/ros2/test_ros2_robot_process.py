@@ -10,12 +10,13 @@ from tests.ros2.conftest import RobotProcess
 
 #: 256 KiB on stderr (a pipe holds 64 KiB), then the state file, then it waits for SIGTERM
 CHATTY = """\
-import json, signal, sys, time
+import json, os, signal, sys, time
 state = sys.argv[sys.argv.index("--state") + 1]
 sys.stderr.write("chatty node\\n" + "x" * 256 * 1024 + "\\n")
 sys.stderr.flush()
-with open(state, "w") as f:
+with open(state + ".new", "w") as f:  # (whole, as robot_node.py writes it)
     json.dump({"said": True}, f)
+os.replace(state + ".new", state)
 signal.signal(signal.SIGTERM, lambda *_: sys.exit(0))
 while True:
     time.sleep(0.05)
