@@ -3,11 +3,49 @@ robot, a run through the command line, its one error line."""
 
 from __future__ import annotations
 
+import os
 import re
+import subprocess
+import sys
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
 ROBOTS = ROOT / "robots"
+
+#: drives forward at once (the hallway mission first draws directions): the stale-odometry runs
+FORWARD = """\
+mission: forward
+description: 1 m forward, guarded
+limits: {speed: 0.1, accel: 0.1, jerk: 0.1}
+duration: 30
+tree:
+  reactive_sequence:
+    - estop_guard: {range: 0.3, mode: abort}
+    - move: {by: [1.0, 0.0]}
+"""
+
+#: a box 1.5 cm from the robot's rim, closer than the IR sensors' minimum range
+CLOSE_BOX = """\
+world: box_ahead
+room: {width: 6.4, height: 1.5}
+robot: {start: [0.75, 0.75]}
+objects:
+  - box: {name: box 1, at: [0.2, 0.75], size: [0.4, 1.0]}
+  - box: {name: ahead, at: [1.215, 0.75], size: [0.4, 0.6]}   # its face 1.5 cm from the rim
+goals: []
+"""
+
+#: 30 cm forward into CLOSE_BOX's box, unless the guard sees it
+PUSH = """\
+mission: push
+description: move 30 cm forward, into the box, unless the guard sees it
+limits: {speed: 0.1, accel: 0.1, jerk: 0.1}
+duration: 5
+tree:
+  reactive_sequence:
+    - estop_guard: {range: 0.3, mode: abort}
+    - move: {by: [0.3, 0.0]}
+"""
 
 
 def profile_for(source: Path, url: str, tmp_path: Path, **ros: object) -> Path:
@@ -37,6 +75,17 @@ def run_cli(tmp_path: Path, driver: str, mission: Path, profile: Path, *extra: s
         "--summary", str(summary), "--quiet", *extra,
     ])  # fmt: skip
     return code, summary
+
+
+def cli_process(driver: str, mission: Path, profile: Path) -> subprocess.Popen[str]:
+    """``waiterbt run MISSION --driver DRIVER --robot PROFILE --quiet`` as a subprocess (to be
+    signalled), its stdout and stderr piped."""
+    return subprocess.Popen(
+        [sys.executable, "-m", "waiterbt", "run", str(mission), "--driver", driver,
+         "--robot", str(profile), "--quiet"],
+        cwd=ROOT, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
+        text=True,
+    )  # fmt: skip
 
 
 def one_error_line(capsys) -> str:  # noqa: ANN001 - pytest's fixture

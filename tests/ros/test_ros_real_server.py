@@ -9,19 +9,27 @@ started 1.5 cm from a box, a wrong ``cmd_type``, SIGTERM."""
 from __future__ import annotations
 
 import asyncio
+import contextlib
+import io
 import json
 import math
-import os
 import signal
-import subprocess
-import sys
 import threading
 import time
 
 import pytest
 
 from tests.conftest import MISSIONS
-from tests.ros.conftest import ROBOTS, ROOT, one_error_line, profile_for, run_cli
+from tests.ros.conftest import (
+    CLOSE_BOX,
+    FORWARD,
+    PUSH,
+    ROBOTS,
+    cli_process,
+    one_error_line,
+    profile_for,
+    run_cli,
+)
 from tests.ros.rosbridge_robot import RosbridgeRobot
 from waiterbt.mission import load_mission
 from waiterbt.robot.profile import load_robot
@@ -35,40 +43,6 @@ IR = ROBOTS / "ros2_ir.yaml"
 XL = ROBOTS / "rosbot_xl.yaml"
 STALE_RUNS = 5  # bench/ros_faults.py does 20
 
-#: drives forward at once (the hallway mission first draws directions)
-FORWARD = """\
-mission: forward
-description: 1 m forward, guarded
-limits: {speed: 0.1, accel: 0.1, jerk: 0.1}
-duration: 30
-tree:
-  reactive_sequence:
-    - estop_guard: {range: 0.3, mode: abort}
-    - move: {by: [1.0, 0.0]}
-"""
-
-#: the native driver's case (tests/ros2/test_ros2_missions.py): a box 1.5 cm from the rim
-CLOSE_BOX = """\
-world: box_ahead
-room: {width: 6.4, height: 1.5}
-robot: {start: [0.75, 0.75]}
-objects:
-  - box: {name: box 1, at: [0.2, 0.75], size: [0.4, 1.0]}
-  - box: {name: ahead, at: [1.215, 0.75], size: [0.4, 0.6]}   # its face 1.5 cm from the rim
-goals: []
-"""
-
-PUSH = """\
-mission: push
-description: move 30 cm forward, into the box, unless the guard sees it
-limits: {speed: 0.1, accel: 0.1, jerk: 0.1}
-duration: 5
-tree:
-  reactive_sequence:
-    - estop_guard: {range: 0.3, mode: abort}
-    - move: {by: [0.3, 0.0]}
-"""
-
 
 def _silence_once_moving(bot: RosbridgeRobot, stop: threading.Event, since: int) -> None:
     while not any(vx > 0 for _, _, vx, _ in bot.commands[since:]):
@@ -81,11 +55,6 @@ def _silence_once_moving(bot: RosbridgeRobot, stop: threading.Event, since: int)
 def stale_odometry_run(bot: RosbridgeRobot, tmp_path, mission) -> tuple[int, str, list]:
     """One run of ``mission`` whose odometry falls silent once it moves: (exit code, stderr,
     the commands the robot handled in this run)."""
-    import contextlib
-    import io
-
-    from waiterbt.cli import main
-
     profile = profile_for(IR, bot.url, tmp_path)
     before = len(bot.commands)
     ops = len(bot.ops)
@@ -96,8 +65,7 @@ def stale_odometry_run(bot: RosbridgeRobot, tmp_path, mission) -> tuple[int, str
     err = io.StringIO()
     try:
         with contextlib.redirect_stderr(err):
-            code = main(["run", str(mission), "--driver", "ros", "--robot", str(profile),
-                         "--quiet"])  # fmt: skip
+            code, _ = run_cli(tmp_path, "ros", mission, profile)
     finally:
         stop.set()
         watcher.join(5)
@@ -207,12 +175,7 @@ def test_wrong_cmd_type_is_exit_3_within_10_s_with_no_status_from_the_server(tmp
 def test_sigterm_is_exit_130_with_a_zero_last_command(tmp_path):
     with RosbridgeRobot(WORLD, IR) as bot:
         profile = profile_for(IR, bot.url, tmp_path)
-        run = subprocess.Popen(
-            [sys.executable, "-m", "waiterbt", "run", str(MISSION), "--driver", "ros",
-             "--robot", str(profile), "--quiet"],
-            cwd=ROOT, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-            text=True,
-        )  # fmt: skip
+        run = cli_process("ros", MISSION, profile)
         deadline = time.monotonic() + 30
         while not any(vx > 0 for _, _, vx, _ in bot.commands):
             assert run.poll() is None and time.monotonic() < deadline, run.communicate()

@@ -4,16 +4,13 @@ zero command last (as the robot received it), one error line naming the topic, e
 from __future__ import annotations
 
 import json
-import os
 import signal
-import subprocess
-import sys
 import threading
 import time
 
 from tests.conftest import MISSIONS
-from tests.ros.conftest import one_error_line, profile_for, run_cli
-from tests.ros2.conftest import ROBOTS, ROOT, RobotProcess
+from tests.ros.conftest import FORWARD, cli_process, one_error_line, profile_for, run_cli
+from tests.ros2.conftest import ROBOTS, RobotProcess
 from waiterbt.robot.profile import load_robot
 
 MISSION = MISSIONS / "hallway.yaml"
@@ -26,19 +23,6 @@ DT = 0.05  # the hallway mission's tick
 SLACK_S = 0.05
 #: stale-odometry runs against one robot: the issue's 20 of 20, in CI (about 3 s a run)
 STALE_RUNS = 20
-
-
-#: the stale-odometry runs: forward at once (the hallway mission first draws directions)
-FORWARD = """\
-mission: forward
-description: 1 m forward, guarded
-limits: {speed: 0.1, accel: 0.1, jerk: 0.1}
-duration: 30
-tree:
-  reactive_sequence:
-    - estop_guard: {range: 0.3, mode: abort}
-    - move: {by: [1.0, 0.0]}
-"""
 
 
 def _run(tmp_path, profile, *extra, mission=MISSION):
@@ -126,12 +110,7 @@ def test_a_missing_topic_is_exit_3_naming_it(tmp_path, capsys):
 
 def test_sigterm_is_exit_130_with_a_zero_last_command(tmp_path):
     with RobotProcess(WORLD, IR, tmp_path / "state.json") as bot:
-        run = subprocess.Popen(
-            [sys.executable, "-m", "waiterbt", "run", str(MISSION), "--driver", "ros2",
-             "--robot", str(IR), "--quiet"],
-            cwd=ROOT, env=dict(os.environ), stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-            text=True,
-        )  # fmt: skip
+        run = cli_process("ros2", MISSION, IR)
         deadline = time.monotonic() + 30
         while not ((cmd := bot.state()["last_cmd"]) and cmd[0] > 0):
             assert run.poll() is None and time.monotonic() < deadline, run.communicate()

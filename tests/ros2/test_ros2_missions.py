@@ -14,7 +14,7 @@ import math
 import pytest
 
 from tests.conftest import MISSIONS
-from tests.ros.conftest import profile_for
+from tests.ros.conftest import CLOSE_BOX, PUSH, profile_for
 from tests.ros2.conftest import ROBOTS, RobotProcess
 from waiterbt.mission import load_mission
 from waiterbt.runtime.runner import RunOptions, run_mission
@@ -50,28 +50,6 @@ def test_hallway_on_ros2_docks_where_the_simulator_does(tmp_path, profile):
     # the odometry the driver saw, turned from the robot's odometry frame into the start frame
     assert math.isclose(s["final_pose"][0], x, abs_tol=2e-3)
     assert math.isclose(s["final_pose"][1], y, abs_tol=2e-3)
-
-
-CLOSE_BOX = """\
-world: box_ahead
-room: {width: 6.4, height: 1.5}
-robot: {start: [0.75, 0.75]}
-objects:
-  - box: {name: box 1, at: [0.2, 0.75], size: [0.4, 1.0]}
-  - box: {name: ahead, at: [1.215, 0.75], size: [0.4, 0.6]}   # its face 1.5 cm from the rim
-goals: []
-"""
-
-PUSH = """\
-mission: push
-description: move 30 cm forward, into the box, unless the guard sees it
-limits: {speed: 0.1, accel: 0.1, jerk: 0.1}
-duration: 5
-tree:
-  reactive_sequence:
-    - estop_guard: {range: 0.3, mode: abort}
-    - move: {by: [0.3, 0.0]}
-"""
 
 
 @pytest.mark.parametrize("profile", ["ros2_ir.yaml", "rosbot_xl.yaml"])
