@@ -11,6 +11,8 @@ import importlib.util
 import json
 from pathlib import Path
 
+import pytest
+
 ROOT = Path(__file__).resolve().parent.parent
 RECORDED = ROOT / "tests" / "data" / "summaries_60s.json"
 
@@ -24,11 +26,31 @@ def _bench():
     return module
 
 
-def test_every_shipped_mission_summary_is_the_recorded_one():
+MISSIONS = sorted(p.name for p in (ROOT / "missions").glob("*.yaml"))
+
+
+def test_the_recorded_file_has_every_shipped_mission_on_every_seed():
     bench = _bench()
     recorded = json.loads(RECORDED.read_text())
+    assert [p.name for p in bench.missions()] == MISSIONS
+    assert sorted(recorded) == sorted(
+        f"missions/{name}:{seed}" for name in MISSIONS for seed in bench.SEEDS
+    )
+
+
+@pytest.mark.parametrize("mission", MISSIONS)
+def test_every_shipped_mission_summary_is_the_recorded_one(mission):
+    """One mission's ten seeds (a test per mission, so that pytest-xdist's workers share
+    them out), through bench/summaries.py's own ``summaries``."""
+    bench = _bench()
+    bench.missions = lambda: [ROOT / "missions" / mission]
+    recorded = {
+        k: v
+        for k, v in json.loads(RECORDED.read_text()).items()
+        if k.startswith(f"missions/{mission}:")
+    }
     fresh = bench.normalise(bench.summaries(60.0))
-    assert len(fresh) == 10 * len(bench.missions())
+    assert len(fresh) == len(bench.SEEDS) == 10
     assert bench.differences(recorded, fresh) == []
 
 
