@@ -222,3 +222,27 @@ def test_inf_is_a_valid_quantity_only_where_the_parameter_declares_it():
     for p in floats:
         accepts = jsonschema.Draft7Validator(value_schema(p)).is_valid("inf")
         assert accepts == p.infinite, p.name
+
+
+@pytest.mark.parametrize(
+    "word", ["inf", ".inf", ".Inf", ".INF", "+.inf", "Inf", "INF", "infinity", "Infinity", "'.Inf'"]
+)
+def test_the_schema_takes_every_infinity_the_loader_takes(tmp_path, word):
+    """YAML 1.1's infinity (``.inf``, ``.Inf``, ``.INF``: a float to a YAML reader) and the
+    words the loader reads in any case (``inf``, ``infinity``, ``.inf`` as text), where
+    the parameter may be infinite (a guest's ``leave``); nowhere else (its ``arrive``)."""
+    from waiterbt.core.errors import InvalidFile
+    from waiterbt.world.model import load_world
+
+    validator = _validator("world")
+    for key, loads in (("leave", True), ("arrive", False)):
+        world = _world_with_guest(**{key: "__X__"})
+        path = tmp_path / "w.yaml"
+        path.write_text(yaml.safe_dump(world).replace("__X__", word))
+        try:
+            load_world(path)
+            loaded = True
+        except InvalidFile:
+            loaded = False
+        assert loaded is loads, (key, word)
+        assert validator.is_valid(yaml.safe_load(path.read_text())) is loads, (key, word)

@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import math
 import re
+import sys
 from collections.abc import Iterable, Sequence
 from typing import Any
 
@@ -32,6 +33,8 @@ _NUMBER = r"[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?"
 _ALIASES = {"m/s^2": ("m/s2", "m/s²"), "m/s^3": ("m/s3", "m/s³"), "deg": ("°",)}
 _DOLLAR = {"type": "string", "pattern": r"\$[A-Za-z_]", "description": "a subtree parameter"}
 _SNAKE = r"^[a-z_][a-z0-9_]*$"
+#: the one number JSON Schema can tell is infinite: greater than the largest finite double
+_INFINITY = {"type": "number", "exclusiveMinimum": sys.float_info.max}
 
 
 def quantity_pattern(unit: str | None, infinite: bool = False) -> str:
@@ -48,8 +51,13 @@ def quantity_pattern(unit: str | None, infinite: bool = False) -> str:
     if units:
         alternatives = "|".join(re.escape(u) for u in sorted(units, key=len, reverse=True))
         suffix = rf"\s*({alternatives})?"
-    words = "|inf|\\.inf|infinity" if infinite else ""
+    # the loader reads these words in any case (a JSON Schema pattern has no flags)
+    words = "".join(f"|{_any_case(w)}" for w in ("inf", ".inf", "infinity")) if infinite else ""
     return rf"^\s*({_NUMBER}{suffix}{words})\s*$"
+
+
+def _any_case(word: str) -> str:
+    return "".join(f"[{c.lower()}{c.upper()}]" if c.isalpha() else re.escape(c) for c in word)
 
 
 def _number(param: Param) -> dict[str, Any]:
@@ -65,6 +73,8 @@ def _quantity(param: Param) -> dict[str, Any]:
     text = {"type": "string", "pattern": quantity_pattern(param.unit, bool(param.infinite))}
     if param.unit:
         text["description"] = f"a number with a unit, e.g. '1 {param.unit}'"
+    if param.infinite:  # YAML 1.1's .inf, .Inf, .INF: a float, above every finite one
+        return {"anyOf": [_number(param), _INFINITY, text]}
     return {"anyOf": [_number(param), text]}
 
 
