@@ -35,8 +35,12 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     """Under pytest-xdist's ``--dist loadgroup`` (README.md's test command), a module whose
     tests share a module-scoped fixture (the README's commands run once, a recording made
     once) runs on one worker, so that the fixture is built once, not once per worker; every
-    other test goes to whichever worker is free."""
+    other test goes to whichever worker is free. A module whose module fixtures are cheap and
+    whose tests are long (the fuzz tests) says ``XDIST_SPREAD = True``: its tests may go to
+    different workers, each building the fixtures for itself."""
     for item in items:
+        if getattr(item.module, "XDIST_SPREAD", False):
+            continue
         info = getattr(item, "_fixtureinfo", None)
         defs = info.name2fixturedefs.values() if info is not None else ()
         if any(d and d[-1].scope == "module" for d in defs):

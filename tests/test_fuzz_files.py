@@ -38,6 +38,9 @@ FILES = {
     "robot": sorted((ROOT / "robots").glob("*.yaml")),
 }
 TEXTS = {kind: [(p, p.read_text()) for p in paths] for kind, paths in FILES.items()}
+#: the three tests may run on different pytest-xdist workers (tests/conftest.py): each
+#: worker makes its own sandbox copy and CLI, which take well under a second
+XDIST_SPREAD = True
 LOCATED = re.compile(r"^\S.*:\d+:\d+: error: \S")
 #: a small roam to run world and robot mutants under (and the valid extremes of
 #: tests/test_numeric_extremes.py, which give ``--duration``)

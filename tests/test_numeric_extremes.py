@@ -208,6 +208,9 @@ def _cases() -> dict[str, Callable[[Any], tuple[str, str]]]:
 
 
 CASES = _cases()
+#: the cases may run on different pytest-xdist workers (tests/conftest.py): the module
+#: fixture only caps each worker's own address space
+XDIST_SPREAD = True
 
 
 @pytest.fixture(scope="module")
