@@ -40,13 +40,6 @@ def test_a_three_table_load_is_ordered_as_brute_force_orders_it():
     # the nearest table first is not best here: the table of three orders at 6 m goes first
     # only after the one on the way to it
     assert order == (0, 1, 2)
-    rng = np.random.default_rng(0)
-    for _ in range(200):
-        times, weights, service = random_case(rng, 3)
-        best = brute_force(times, weights, service)
-        assert latency(
-            stop_order(times, weights, service), times, weights, service
-        ) == pytest.approx(best)
 
 
 def test_the_heuristic_beyond_four_stops_is_within_half_a_percent_of_brute_force():
@@ -66,10 +59,11 @@ def test_the_heuristic_beyond_four_stops_is_within_half_a_percent_of_brute_force
     assert np.mean(np.array(gaps) < 1e-9) >= 0.99
 
 
-def test_up_to_four_stops_the_order_is_exact():
-    rng = np.random.default_rng(2)
-    for _ in range(100):
-        times, weights, service = random_case(rng, 4)
+@pytest.mark.parametrize(("stops", "cases", "seed"), [(3, 200, 0), (4, 100, 2)])
+def test_up_to_four_stops_the_order_is_exact(stops, cases, seed):
+    rng = np.random.default_rng(seed)
+    for _ in range(cases):
+        times, weights, service = random_case(rng, stops)
         got = latency(stop_order(times, weights, service), times, weights, service)
         assert got == pytest.approx(brute_force(times, weights, service))
 
