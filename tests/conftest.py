@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import fcntl
 import json
+import os
 import shutil
 import signal
 import subprocess
@@ -45,6 +46,26 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
         defs = info.name2fixturedefs.values() if info is not None else ()
         if any(d and d[-1].scope == "module" for d in defs):
             item.add_marker(pytest.mark.xdist_group(item.module.__name__ if item.module else ""))
+
+
+#: tests whose timing a busy second pytest-xdist worker upsets (an emulated servo on a pty
+#: answering from a thread within the SDK's 34 ms packet timeout): while one of them runs,
+#: no other test does
+ALONE = ("tests/drivers/",)
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
+    """Under pytest-xdist, each test holds a lock file of the run shared, one of
+    :data:`ALONE` exclusively (its set-up, fixtures of its module included, and teardown)."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER")
+    if worker is None:
+        return (yield)
+    shared = Path(item.config._tmp_path_factory.getbasetemp()).parent  # type: ignore[attr-defined]
+    alone = item.path.relative_to(ROOT).as_posix().startswith(ALONE)
+    with (shared / "alone.lock").open("a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX if alone else fcntl.LOCK_SH)
+        return (yield)
 
 
 def npm_install(folder: Path, packages: Sequence[str], ready: Path, timeout_s: float) -> str | None:
