@@ -2,8 +2,13 @@
 
 from __future__ import annotations
 
+import fcntl
 import json
+import os
+import shutil
 import signal
+import subprocess
+from collections.abc import Sequence
 from pathlib import Path
 
 import pytest
@@ -20,6 +25,71 @@ MISSIONS = ROOT / "missions"
 # would run to the end. Catch it here, so that the children start with the default.
 if signal.getsignal(signal.SIGINT) is signal.SIG_IGN:
     signal.signal(signal.SIGINT, signal.default_int_handler)
+
+
+def pytest_configure(config: pytest.Config) -> None:
+    # (pytest-xdist registers it too; a run without it still knows the mark)
+    config.addinivalue_line("markers", "xdist_group(name): run these tests on one worker")
+
+
+def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
+    """Under pytest-xdist's ``--dist loadgroup`` (README.md's test command), a module whose
+    tests share a module-scoped fixture (the README's commands run once, a recording made
+    once) runs on one worker, so that the fixture is built once, not once per worker; every
+    other test goes to whichever worker is free. A module whose module fixtures are cheap and
+    whose tests are long (the fuzz tests) says ``XDIST_SPREAD = True``: its tests may go to
+    different workers, each building the fixtures for itself."""
+    for item in items:
+        if getattr(item.module, "XDIST_SPREAD", False):
+            continue
+        info = getattr(item, "_fixtureinfo", None)
+        defs = info.name2fixturedefs.values() if info is not None else ()
+        if any(d and d[-1].scope == "module" for d in defs):
+            item.add_marker(pytest.mark.xdist_group(item.module.__name__ if item.module else ""))
+
+
+#: tests whose timing a busy second pytest-xdist worker upsets (an emulated servo on a pty
+#: answering from a thread within the SDK's 34 ms packet timeout): while one of them runs,
+#: no other test does
+ALONE = ("tests/drivers/",)
+
+
+@pytest.hookimpl(wrapper=True)
+def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
+    """Under pytest-xdist, each test holds a lock file of the run shared, one of
+    :data:`ALONE` exclusively (its set-up, fixtures of its module included, and teardown)."""
+    worker = os.environ.get("PYTEST_XDIST_WORKER")
+    if worker is None:
+        return (yield)
+    shared = Path(item.config._tmp_path_factory.getbasetemp()).parent  # type: ignore[attr-defined]
+    alone = item.path.relative_to(ROOT).as_posix().startswith(ALONE)
+    with (shared / "alone.lock").open("a") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX if alone else fcntl.LOCK_SH)
+        return (yield)
+
+
+def npm_install(folder: Path, packages: Sequence[str], ready: Path, timeout_s: float) -> str | None:
+    """``npm install --prefix FOLDER PACKAGES`` unless ``ready`` is there already: ``None``
+    once it is, else why not (Node.js or npm missing, the install failing). Under a lock on
+    ``FOLDER/.install.lock``, so that the pytest-xdist workers of a run (or two runs) never
+    install into one folder at once: the second waits and finds it ready."""
+    npm = shutil.which("npm")
+    if shutil.which("node") is None or npm is None:
+        return "Node.js and npm are needed"
+    folder.mkdir(parents=True, exist_ok=True)
+    with (folder / ".install.lock").open("w") as lock:
+        fcntl.flock(lock, fcntl.LOCK_EX)
+        if not ready.exists():
+            try:
+                subprocess.run(
+                    [npm, "install", "--prefix", str(folder), "--no-audit", "--no-fund", *packages],
+                    capture_output=True,
+                    timeout=timeout_s,
+                    check=True,
+                )
+            except (subprocess.SubprocessError, OSError) as exc:
+                return f"npm could not install {' '.join(packages)}: {exc}"
+    return None if ready.exists() else f"npm installed {' '.join(packages)} but {ready} is missing"
 
 
 class Ran:
