@@ -7,18 +7,26 @@ leave), at every phase of its sloshing.
 
 from __future__ import annotations
 
+import importlib.util
 import math
+from pathlib import Path
 
-from waiterbt.motion.engine import MotionEngine, MotionState
+from waiterbt.motion.engine import MotionEngine
 from waiterbt.motion.limits import EMERGENCY, Limits
 from waiterbt.motion.slosh import Glass
-from waiterbt.robot.profile import DEFAULT
-from waiterbt.sim.base import OmniBase
 
 DT = 0.05
 GLASS = Glass()
 TOP = 0.4879
 LIMITS = Limits(TOP, 1.52, 512.0)  # missions/rhombus_slosh.yaml
+#: the e-stop from cruise, run as bench/estop_phase.py runs it (one harness, not two)
+_SPEC = importlib.util.spec_from_file_location(
+    "estop_phase", Path(__file__).resolve().parent.parent / "bench" / "estop_phase.py"
+)
+assert _SPEC is not None and _SPEC.loader is not None
+BENCH = importlib.util.module_from_spec(_SPEC)
+_SPEC.loader.exec_module(BENCH)
+assert BENCH.DT == DT and BENCH.TOP == TOP
 PHASES = [2.0 * math.pi * k / 24 for k in range(24)]
 
 
@@ -33,32 +41,8 @@ def estop(
     """(peak rise / freeboard, true stopping distance m, engine) of an e-stop from cruise."""
     engine = MotionEngine(limits, EMERGENCY, profile=profile, glass=GLASS, glass_stops=glass_stops)
     engine.stop_within_m = within
-    base = OmniBase(DEFAULT.wheels, DEFAULT.wheels.motor_lag_s, GLASS)
-    base.command(TOP, 0.0)
-    base.x[1, 0] = TOP
-    eta = amplitude_m * math.cos(phase)
-    eta_dot = -amplitude_m * GLASS.omega1 * math.sin(phase)
-    base.x[2, 0], base.x[3, 0] = eta, eta_dot
-    if engine.observer is not None:  # the engine's model of the glass knows it too
-        engine.observer.x[:, 0] = (TOP, eta, eta_dot)
-    state = MotionState(velocity=(TOP, 0.0))
-    engine.velocity(TOP, 0.0)
-    state = engine.step(state, DT).state
-    base.command(*state.velocity)
-    base.advance(DT)
-    x0 = base.position[0]
-    engine.stop("emergency")
-    peak = 0.0
-    for _ in range(400):
-        out = engine.step(state, DT)
-        state = out.state
-        base.command(*state.velocity)
-        peak = max(peak, base.advance(DT))
-        if out.reached:
-            break
-    for _ in range(round(3.0 / DT)):
-        peak = max(peak, base.advance(DT))
-    return peak / GLASS.freeboard_m, base.position[0] - x0, engine
+    ratio, distance = BENCH.estop(engine, GLASS, phase, amplitude_m)  # bench/estop_phase.py's
+    return ratio, distance, engine
 
 
 def test_an_emergency_stop_from_the_top_speed_never_spills_at_any_slosh_phase():

@@ -217,20 +217,17 @@ def test_the_second_trip_loads_only_the_glasses_missing_at_the_bar(run, tmp_path
 
 # t1 fenced in: no spot beside it can be reached (its fence 0.65 m from its outline, so the
 # spot navigate drives to, 0.45 m from it, lies inside); t2 is free
-FENCED = """\
-room: {{width: 6, height: 5}}
-robot: {{start: [1, 1]}}
-objects:
-  - box: {{name: bar, at: [3, 4.7], size: [2, 0.6]}}
-  - table: {{name: t1, at: [1.5, 2.6], radius: 0.4}}
-  - table: {{name: t2, at: [4.5, 2.6], radius: 0.4}}
+FENCED = ROOM.replace(
+    "orders:\n",
+    """\
   - box: {{at: [0.4, 2.6], size: [0.1, 2.3]}}
   - box: {{at: [2.6, 2.6], size: [0.1, 2.3]}}
   - box: {{at: [1.5, 3.7], size: [2.3, 0.1]}}
   - box: {{at: [1.5, 1.5], size: [2.3, 0.1]}}
 orders:
-{orders}
-"""
+""",
+)
+assert FENCED != ROOM
 
 
 def test_a_table_out_of_reach_does_not_hold_up_the_next_tables_drinks(run, tmp_path):
