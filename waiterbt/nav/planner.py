@@ -90,6 +90,9 @@ class PathPlanner:
     With ``shortcut_m`` the paths are simplified (:meth:`simplify`): a chord may skip
     vertices while it keeps ``inflate_m - shortcut_m``."""
 
+    #: the buffer distance whose inscribed polygon keeps a radius (for nav/planner_cache.py)
+    circumscribed = staticmethod(_circumscribed)
+
     def __init__(
         self,
         world: World,

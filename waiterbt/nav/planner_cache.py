@@ -29,13 +29,28 @@ from __future__ import annotations
 
 import os
 from collections import OrderedDict
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import networkx as nx
 import numpy as np
 
-if TYPE_CHECKING:
-    from waiterbt.nav.planner import PathPlanner
+
+class PathPlanner(Protocol):
+    """What this module reads of a :class:`waiterbt.nav.planner.PathPlanner` (a protocol,
+    not an import: the planner imports this module, and the architecture test counts even a
+    ``TYPE_CHECKING`` import as a cycle)."""
+
+    world: Any
+    inflate_m: float
+    extra: tuple
+    vertices: list[tuple[float, float]]
+
+    def _visibility_graph(self) -> nx.Graph: ...
+
+    def _covered(self, a: np.ndarray, b: np.ndarray) -> np.ndarray: ...
+
+    def circumscribed(self, radius: float) -> float: ...
+
 
 #: a segment this much farther than a person's circumscribing circle keeps its map answer (m)
 MARGIN_M = 0.01
@@ -90,15 +105,13 @@ def visibility_graph(planner: PathPlanner) -> nx.Graph:
 
 def _far_from_people(planner: PathPlanner, a: np.ndarray, b: np.ndarray) -> np.ndarray:
     """Is each segment ``a[i]``-``b[i]`` farther than :data:`MARGIN_M` from every extra
-    disc's grown polygon (inside the circle of radius ``_circumscribed(r + inflate)``)?"""
-    from waiterbt.nav.planner import _circumscribed
-
+    disc's grown polygon (inside the circle of radius ``circumscribed(r + inflate)``)?"""
     far = np.ones(len(a), dtype=bool)
     d = b - a
     dd = np.einsum("ij,ij->i", d, d)
     safe = np.where(dd > 0.0, dd, 1.0)
     for c, r in planner.extra:
-        reach = _circumscribed(r + planner.inflate_m) + MARGIN_M
+        reach = planner.circumscribed(r + planner.inflate_m) + MARGIN_M
         ca = np.asarray(c, dtype=float) - a
         t = np.clip(np.einsum("ij,ij->i", ca, d) / safe, 0.0, 1.0)
         gap = ca - t[:, None] * d
