@@ -12,6 +12,7 @@ import csv
 import json
 import math
 import os
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,18 +42,31 @@ def fmt(value: float) -> str:
     return "0" if text in ("-0", "") else text
 
 
+_TEXT_COLUMNS = {"node", "event", "direction"}
+_NEEDS_QUOTES = re.compile(r'[,"\r\n]')
+
+
 class TraceWriter:
     """Streams one CSV row per tick to ``path``; ``sim`` adds the ground-truth columns."""
 
     def __init__(self, path: str | Path, sim: bool):
         self.path = Path(path)
         self.columns = BASE_COLUMNS + (SIM_COLUMNS if sim else ())
+        #: the text columns' places: only their fields can need CSV quoting
+        self._text = [i for i, name in enumerate(self.columns) if name in _TEXT_COLUMNS]
         self._file: IO[str] = self.path.open("w", newline="", encoding="utf-8")
         self._file.write(",".join(self.columns) + "\n")
         self._file.flush()
 
     def row(self, values: Sequence[str]) -> None:
-        """Write one row of already formatted fields (in ``self.columns`` order) and flush."""
+        """Write one row of already formatted fields (in ``self.columns`` order) and flush; a
+        text field with a comma, a quote or a line break is quoted as CSV quotes it (RFC 4180),
+        so that any CSV reader, :func:`read_trace` too, reads it back whole."""
+        if any(_NEEDS_QUOTES.search(values[i]) for i in self._text):
+            values = list(values)
+            for i in self._text:
+                if _NEEDS_QUOTES.search(values[i]):
+                    values[i] = '"' + values[i].replace('"', '""') + '"'
         self._file.write(",".join(values) + "\n")
         self._file.flush()
 
@@ -75,9 +89,6 @@ class Trace:
 
     def has(self, name: str) -> bool:
         return name in self.columns
-
-
-_TEXT_COLUMNS = {"node", "event", "direction"}
 
 
 def read_trace(path: str | Path) -> Trace:
