@@ -22,9 +22,9 @@ def _counting_loads(monkeypatch) -> list[str]:
     calls: list[str] = []
     real = waiterbt.mission.load_mission
 
-    def counting(path, registry=None):
+    def counting(path, registry=None, **given):
         calls.append(str(path))
-        return real(path, registry)
+        return real(path, registry, **given)
 
     monkeypatch.setattr(waiterbt.mission, "load_mission", counting)
     return calls

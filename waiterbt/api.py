@@ -39,6 +39,7 @@ from waiterbt.drivers.simulated import (
 from waiterbt.mission import Mission, build_tree, check_mission, check_mission_text
 from waiterbt.mission import load_mission as _load_file
 from waiterbt.mission import load_mission_text as _load_text
+from waiterbt.mission.loader import Given
 from waiterbt.mission.resolve import robot_option, world_option
 from waiterbt.nodes.base import Leaf, MotionLeaf
 from waiterbt.nodes.run_context import MissionContext
@@ -305,18 +306,28 @@ def run_mission(
         DriverError: the driver failed (the robot was commanded to zero first).
         PluginError: a plug-in the run needs is broken.
     """
-    if not isinstance(mission, Mission):
-        mission = load_mission(mission)  # every file of it read once, here
     # a world or robot given as a file: read once, here, in the mission's place (a World
     # object is taken as the run's concrete world, a RobotProfile as its robot)
     _path_or(world, World)  # a TypeError for anything but a path or the object
     _path_or(robot, RobotProfile)
     given_world = world if isinstance(world, World) else None
     given_robot = robot if isinstance(robot, RobotProfile) else None
-    if isinstance(world, str | Path):
-        mission = mission.with_world(world_option(world, "world"), Path(world))
-    if isinstance(robot, str | Path):
-        mission = mission.with_robot(robot_option(robot, "robot"), Path(robot))
+    files = Given(
+        world=world_option(world, "world") if isinstance(world, str | Path) else None,
+        world_path=Path(world) if isinstance(world, str | Path) else None,
+        robot=robot_option(robot, "robot") if isinstance(robot, str | Path) else None,
+        robot_path=Path(robot) if isinstance(robot, str | Path) else None,
+    )
+    if not isinstance(mission, Mission) and not is_mission_text(mission):
+        # every file of it read once, here; a given file in place of its own, unread
+        mission = _load_file(mission, given=files)
+    else:
+        if not isinstance(mission, Mission):
+            mission = load_mission(mission)
+        if files.world is not None:
+            mission = mission.with_world(files.world, files.world_path)
+        if files.robot is not None:
+            mission = mission.with_robot(files.robot, files.robot_path)
     name = "sim"
     opened: Driver | None = None
     if isinstance(driver, Driver):

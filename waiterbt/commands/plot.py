@@ -62,14 +62,17 @@ def run(args: argparse.Namespace) -> int:
     from waiterbt.world.model import World
     from waiterbt.world.randomise import sample_world
 
+    given = world_option(args.world, "--world") if args.world else None
     mission = None
     if args.mission:
         from waiterbt.mission import load_mission
+        from waiterbt.mission.loader import Given
 
-        mission = load_mission(args.mission)  # its files read once, here
+        # its files read once, here; a --world in place of its own (then not read)
+        mission = load_mission(args.mission, given=Given(world=given))
     base: World | None
-    if args.world:
-        base = world_option(args.world, "--world")
+    if given is not None:
+        base = given
     else:
         base = mission.world if mission is not None else None
     world = None

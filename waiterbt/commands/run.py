@@ -81,18 +81,23 @@ def resolve_files(args: argparse.Namespace) -> None:
         args.robot = str(resolve_option("robot", args.robot, "--robot"))
 
 
-def with_overrides(mission: Any, args: argparse.Namespace) -> Any:
-    """The mission with ``--world`` and ``--robot`` (resolved by :func:`resolve_files`) read
-    once, here, in place of its own (a randomised world is sampled per seed by the run)."""
+def given_files(args: argparse.Namespace) -> Any:
+    """``--world`` and ``--robot`` (resolved by :func:`resolve_files`) read once, here, to
+    be checked and run in place of the mission's own (whose files are then not read; a
+    randomised world is sampled per seed by the run)."""
     from pathlib import Path
 
+    from waiterbt.mission.loader import Given
     from waiterbt.mission.resolve import robot_option, world_option
 
-    if args.world:
-        mission = mission.with_world(world_option(args.world, "--world"), Path(args.world))
-    if args.robot:
-        mission = mission.with_robot(robot_option(args.robot, "--robot"), Path(args.robot))
-    return mission
+    world = world_option(args.world, "--world") if args.world else None
+    robot = robot_option(args.robot, "--robot") if args.robot else None
+    return Given(
+        world=world,
+        world_path=Path(args.world) if args.world else None,
+        robot=robot,
+        robot_path=Path(args.robot) if args.robot else None,
+    )
 
 
 def _add_recorder_flags(parser: argparse.ArgumentParser) -> None:
@@ -135,9 +140,9 @@ def run(args: argparse.Namespace) -> int:
     from waiterbt.mission.files import load_runnable
     from waiterbt.runtime.runner import RunOptions, run_mission
 
-    mission = load_runnable(args.mission)  # every file of the mission read once, here
     resolve_files(args)
-    mission = with_overrides(mission, args)  # and --world, --robot
+    # every file of the mission read once, here; --world and --robot in place of its own
+    mission = load_runnable(args.mission, given=given_files(args))
     recorders = _recorders(args)
     options = RunOptions(
         seed=args.seed,

@@ -22,7 +22,7 @@ from waiterbt.bt.registry import Registry
 from waiterbt.core.errors import Diagnostic, Diagnostics, InvalidFile, UsageError
 from waiterbt.core.yamlio import MarkedMap, load_text, read_text
 from waiterbt.mission.library import LIBRARY_KEYS, Library
-from waiterbt.mission.loader import check_mission
+from waiterbt.mission.loader import Given, check_mission
 from waiterbt.mission.model import Mission
 from waiterbt.plugins import default_registry
 from waiterbt.robot.profile import DEFAULT, RobotProfile, parse_robot
@@ -188,9 +188,13 @@ def not_a_mission(path: str | Path, kind: str) -> str:
     return f"{path} is {what}, not a mission; {hint}"
 
 
-def load_runnable(path: str | Path, registry: Registry | None = None) -> Mission:
+def load_runnable(
+    path: str | Path, registry: Registry | None = None, given: Given | None = None
+) -> Mission:
     """The mission ``waiterbt run`` (``plot``, ``tune``) is given, read once: a world,
-    robot or library file is refused with what to do instead.
+    robot or library file is refused with what to do instead. ``given``: a world or robot
+    (``--world``, ``--robot``) checked and run in place of the mission's own, whose file is
+    then not read.
 
     Raises:
         UsageError: the file is a world, a robot profile or a library.
@@ -203,7 +207,7 @@ def load_runnable(path: str | Path, registry: Registry | None = None) -> Mission
     kind = kind_of_text(text, str(path))
     if kind not in (None, "mission"):
         raise UsageError(not_a_mission(path, kind))
-    mission, items = check_mission(path, registry, text=text)
+    mission, items = check_mission(path, registry, text=text, given=given)
     if mission is None:
         raise InvalidFile(items)
     return mission

@@ -9,7 +9,7 @@ text: its diagnostics name ``<string>`` and its relative paths (``robot:``, ``wo
 
 from __future__ import annotations
 
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -101,13 +101,33 @@ SEED_PROFILE = (
 TEXT_NAME = "<string>"
 
 
-def load_mission(path: str | Path, registry: Registry | None = None) -> Mission:
+@dataclass(frozen=True)
+class Given:
+    """A world or robot the command line or the API gives in place of the mission's own
+    (``--world``, ``--robot``), read once by the caller (``waiterbt/mission/resolve.py``).
+
+    The mission is checked against it -- its ``navigate`` places against the given world,
+    its limits against the given robot -- and its own file of that kind is not read: a
+    mission whose own world is broken or missing still runs in a world given for it.
+    """
+
+    world: World | None = None
+    world_path: Path | None = None
+    robot: RobotProfile | None = None
+    robot_path: Path | None = None
+
+
+def load_mission(
+    path: str | Path, registry: Registry | None = None, *, given: Given | None = None
+) -> Mission:
     """Load and check the mission at ``path``.
 
     Args:
         path: the mission file (YAML, docs/missions.md).
         registry: the node types the mission may use; None: the built-in ones and installed
             plug-ins (:func:`~waiterbt.plugins.default_registry`).
+        given: a world or robot checked and run in place of the mission's own (whose file
+            is then not read).
 
     Returns:
         The mission, with its warnings in ``mission.warnings``.
@@ -115,7 +135,7 @@ def load_mission(path: str | Path, registry: Registry | None = None) -> Mission:
     Raises:
         InvalidFile: every error found, as ``FILE:LINE:COL: error: WHAT`` lines.
     """
-    mission, diagnostics = check_mission(path, registry)
+    mission, diagnostics = check_mission(path, registry, given=given)
     if mission is None:
         raise InvalidFile(diagnostics)
     return mission
@@ -149,7 +169,11 @@ def load_mission_text(
 
 
 def check_mission(
-    path: str | Path, registry: Registry | None = None, *, text: str | None = None
+    path: str | Path,
+    registry: Registry | None = None,
+    *,
+    text: str | None = None,
+    given: Given | None = None,
 ) -> tuple[Mission | None, list[Diagnostic]]:
     """Check the mission at ``path`` without raising on its errors.
 
@@ -158,12 +182,13 @@ def check_mission(
         registry: the node types the mission may use; None: the default registry.
         text: the file's text when the caller has read it already (so it is read once);
             None: read it.
+        given: a world or robot to check and run it with in place of its own.
 
     Returns:
         The mission (None if it has errors) and every diagnostic, sorted by place, without
         duplicates.
     """
-    return _check(_Loader(str(path), registry, Diagnostics(), read=text))
+    return _check(_Loader(str(path), registry, Diagnostics(), read=text, given=given))
 
 
 def check_mission_text(
@@ -212,7 +237,9 @@ class _Loader:
         text: str | None = None,
         folder: Path | None = None,
         read: str | None = None,
+        given: Given | None = None,
     ):
+        self.given_files = given if given is not None else Given()
         self.file = file  # the name diagnostics show
         self.given = registry  # kept on the mission (None: the default one)
         self.registry = registry if registry is not None else default_registry()
@@ -251,12 +278,23 @@ class _Loader:
             self.diags.warning(
                 doc.key_mark("seed_profile"), "'seed_profile' has no effect without profile: seed"
             )
-        robot_path = self._file(doc, "robot")
-        world_path = self._file(doc, "world")
+        given = self.given_files
+        # a world or robot given in the mission's place: its own file is neither read nor
+        # required (``waiterbt run --world``)
+        robot: RobotProfile | None
+        world: World | None
+        if given.robot is not None:
+            robot_path, robot = given.robot_path, given.robot
+        else:
+            robot_path = self._file(doc, "robot")
+            robot = self._robot(robot_path)
         map_path = self._file(doc, "map")
-        robot = self._robot(robot_path)
         # each file once: the world, and the map unless it is the world's own file
-        world = self._world(world_path)
+        if given.world is not None:
+            world_path, world = given.world_path, given.world
+        else:
+            world_path = self._file(doc, "world")
+            world = self._world(world_path)
         same = map_path is not None and world_path is not None and _same(map_path, world_path)
         map_world = world if same else self._world(map_path)
         limits, emergency = self._limits(doc, robot, top)
@@ -276,7 +314,12 @@ class _Loader:
         if tree is None or top is None or limits is None or emergency is None or seed is None:
             return None
         check_tree(tree, limits, emergency, robot, self.marks, self.diags)
-        unreadable = ("world" in doc or "map" in doc) and (map_path or world_path) is None
+        unreadable = (
+            ("world" in doc or "map" in doc)
+            and map_path is None
+            and world_path is None
+            and given.world is None
+        )
         if robot is not None and not unreadable:  # a bad file is reported already
             nav = map_world if map_path is not None else world
             nav_world = static_map(nav) if nav is not None else None

@@ -194,6 +194,7 @@ def plan_sweep(
     with it). Each world given is read once; a randomised one is sampled for every seed.
     """
     from waiterbt.mission import Mission, load_mission
+    from waiterbt.mission.loader import Given
     from waiterbt.mission.resolve import world_option
     from waiterbt.world.model import check_start
     from waiterbt.world.randomise import sample_world
@@ -202,16 +203,23 @@ def plan_sweep(
         raise UsageError("--duration must be positive")
     if not seeds:
         raise UsageError("--seeds selects no seed")
-    loaded = mission if isinstance(mission, Mission) else load_mission(mission, registry)
     mission_file = mission.source if isinstance(mission, Mission) else mission
     chosen: list[str | None] = list(worlds) or [None]
     jobs: list[RunJob] = []
+    name = mission.name if isinstance(mission, Mission) else None
     for given in chosen:
-        # a name is a shipped world; a path is relative to the working directory
-        variant = loaded
+        # a name is a shipped world; a path is relative to the working directory. A file's
+        # mission is checked against each world it is swept in, and its own world is then
+        # not read (a Mission object given is taken as checked)
+        world, path = None, None
         if given is not None:
             path = resolve_option("world", given, "--world")
-            variant = loaded.with_world(world_option(path, "--world"), path)
+            world = world_option(path, "--world")
+        if isinstance(mission, Mission):
+            variant = mission if world is None else mission.with_world(world, path)
+        else:
+            variant = load_mission(mission, registry, given=Given(world=world, world_path=path))
+        name = variant.name
         base = variant.world
         if base is not None:
             diags = Diagnostics()
@@ -220,7 +228,8 @@ def plan_sweep(
                 diags.raise_if_errors()
         payload = pickle.dumps(variant, protocol=pickle.HIGHEST_PROTOCOL)
         jobs += [RunJob(seed, payload, duration_s, given) for seed in seeds]
-    return SweepPlan(mission_file, loaded.name, list(seeds), chosen, duration_s, jobs)
+    assert name is not None
+    return SweepPlan(mission_file, name, list(seeds), chosen, duration_s, jobs)
 
 
 # --- one run, in a worker ---------------------------------------------------------------------
