@@ -51,8 +51,17 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 #: tests whose timing a busy second pytest-xdist worker upsets (an emulated servo on a pty
 #: answering from a thread within the SDK's 34 ms packet timeout; the ROS 2 fault runs, whose
 #: test robot must publish every IR range within the driver's 0.5 s staleness limit -- beside
-#: a busy worker one of 20 runs saw a 0.54 s gap): while one of them runs, no other test does
-ALONE = ("tests/drivers/", "tests/ros2/test_ros2_faults.py")
+#: a busy worker one of 20 runs saw a 0.54 s gap): while one of them runs, no other test does.
+#: The simulator's driver tests (``test_sim.py``, ``test_simulated.py``) keep no wall-clock
+#: deadline and run beside the others.
+ALONE = (
+    "tests/drivers/test_dynamixel.py",
+    "tests/drivers/test_hardware.py",
+    "tests/drivers/test_hardware_mission.py",
+    "tests/drivers/test_teraranger.py",
+    "tests/ros2/test_ros2_faults.py",
+)
+assert all((ROOT / path).exists() for path in ALONE), "ALONE names a test file that is not there"
 
 
 @pytest.hookimpl(wrapper=True)
