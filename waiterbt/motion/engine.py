@@ -200,6 +200,13 @@ class MotionEngine:
         """Whether the last step reached the current intent's target (False after a new one)."""
         return self._reached
 
+    @property
+    def reference(self) -> tuple | None:
+        """The state a new intent is planned from, (x, y, vx, vy, ax, ay), when it is not the
+        command's own: with the ``slosh`` profile, the unshaped reference the shaped command
+        follows (``waiterbt/motion/shaping.py``); else None."""
+        return self._shaped.reference() if self._shaped is not None else None
+
     # -- intents -----------------------------------------------------------------------------
 
     def velocity(self, vx: float, vy: float) -> None:

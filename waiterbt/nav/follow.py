@@ -21,8 +21,16 @@ Corner speeds (:func:`corner_speed`): the largest speed, up to the top speed, fo
 
 After each corner, and on a straight whenever the belief (odometry) is more than half a
 degree off the line to the next corner, the heading is re-aimed from the belief at that
-corner, so odometry errors do not add up along the path. The last straight ends with a
-stop; a residual above ``tolerance_m`` is taken up by a short rest-to-rest move.
+corner, so odometry errors do not add up along the path.
+
+The last straight lands on the goal in its own deceleration (``docs/navigation.md``): a little
+before its braking point the follower sets a position intent along the line, at the point
+where the *command* must end for the odometry to end on the goal -- the belief's error, the
+motors' lag and the ticks' hold all folded in (:meth:`PathFollower.landing_offset`) -- and
+re-targets it while the robot can still stop there without turning back. Ruckig's
+time-optimal landing from cruise is the same braking as the velocity intent's, so the trip
+ends when the path's motion ends. Only a residual above ``tolerance_m`` that this could not
+take up (sideways, or at a speed cap) is left to a short rest-to-rest move.
 """
 
 from __future__ import annotations
@@ -58,6 +66,14 @@ REAIM_MIN_M = 0.3
 CAP_RAISE_MPS = 0.03
 #: the liquid is followed this long after a turn when judging its slosh (s)
 SLOSH_AFTER_S = 3.0
+#: the last straight's position intent starts this much (m) before the braking distance from
+#: the top speed (the time-optimal landing cruises it first: it costs nothing)
+LANDING_SPARE_M = 0.02
+#: the landing's target is moved when the belief says it is off by more than this (m) ...
+RETARGET_M = 0.002
+#: ... and only if the move costs at most this share of a tick (a retarget near the end
+#: would cost more time than the few millimetres are worth)
+RETARGET_TICKS = 0.5
 
 
 @dataclass(frozen=True)
@@ -277,6 +293,11 @@ class Braking:
         return float(pos[0])
 
 
+def _along(a: Vec, b: Vec, u: Vec) -> float:
+    """How far ``b`` lies beyond ``a`` along the unit vector ``u``."""
+    return (b[0] - a[0]) * u[0] + (b[1] - a[1]) * u[1]
+
+
 def _unit(a: Vec, b: Vec) -> Vec:
     dx, dy = b[0] - a[0], b[1] - a[1]
     n = math.hypot(dx, dy)
@@ -323,6 +344,18 @@ class PathFollower:
         self.lag_s = lag_s
         legs = [math.dist(a, b) for a, b in zip(self.path, self.path[1:])]
         self.turns: list[Turn] = [Turn(0.0, 0.0, 0.0, 0.0)]  # the start: from rest
+        self.braking = Braking()
+        self._planner = Planner()
+        #: a shaped command runs this long (the shaper's mean delay) behind its reference
+        self.lead_s = sum(a * t for a, t in zip(shaper.amplitudes, shaper.times)) if shaper else 0.0
+        #: ... and ends a change this much later (the shaper's length)
+        self.shaper_s = shaper.delay_s if shaper else 0.0
+        #: the last straight lands by a position intent from this far (m) before its end: the
+        #: braking distance from the top speed, a tick and a spare
+        top = limits.speed
+        self.landing_reach_m = self.braking.distance(top, 0.0, 0.0, limits) + top * self.lead_s
+        self.landing_reach_m += top * dt + LANDING_SPARE_M
+        allowances: list[tuple[float, float]] = [(0.0, 0.0)]  # (turn, cut) per corner
         for k in range(1, len(self.path) - 1):
             theta = turn_angle(self.path[k - 1], self.path[k], self.path[k + 1])
             reach = min(legs[k - 1], legs[k]) / 2.0
@@ -339,10 +372,26 @@ class PathFollower:
                 if cache is not None:
                     cache[key] = turn
             self.turns.append(turn)
+            allowances.append((round(theta, 2), cut))
         self.turns.append(Turn(0.0, 0.0, 0.0, 0.0))  # the end: at rest
-        self.braking = Braking()
-        #: a shaped command runs this long (the shaper's mean delay) behind its reference
-        self.lead_s = sum(a * t for a, t in zip(shaper.amplitudes, shaper.times)) if shaper else 0.0
+        allowances.append((0.0, 0.0))
+        # each straight long enough for the run-out of the turn before it, the change of speed
+        # to the next turn's (or to rest at the goal) and that turn's run-in: else the slower
+        # of its corners is too fast to brake for the next (docs/navigation.md)
+        turns = self.turns
+        for _ in range(4 * len(self.path)):  # each round lowers a corner: it ends
+            short = [k for k in range(len(legs)) if not self._fits(turns[k], turns[k + 1], legs[k])]
+            if not short:
+                break
+            k = short[0]
+            key = ("fit", legs[k], turns[k], turns[k + 1], allowances[k], allowances[k + 1])
+            key += (limits, margin, dt, shaper, lag_s)
+            pair = cache.get(key) if cache is not None else None
+            if pair is None:
+                pair = self._slower(k, legs[k], allowances, glass, margin, shaper, lag_s)
+                if cache is not None:
+                    cache[key] = pair
+            self.turns[k], self.turns[k + 1] = pair
         self.leg = 0  # heading from path[leg] to path[leg + 1]
         self.phase = "start"
         self._wait = 0
@@ -350,24 +399,199 @@ class PathFollower:
         self.heading: Vec = (1.0, 0.0)
         #: the speed the follower last asked for along ``heading`` (m/s), for the cap
         self.asked = 0.0
+        #: the base's velocity as the motors' lag makes it follow the commands (m/s)
+        self._base_v: Vec | None = None
+        #: the landing's position target (the engine's frame) while the phase is "home"
+        self.landing: Vec | None = None
+
+    def _fits(self, a: Turn, b: Turn, leg: float) -> bool:
+        """Does the straight of ``leg`` m between turns ``a`` and ``b`` hold ``a``'s run-out,
+        the jerk-limited change from ``a``'s speed to ``b``'s, ``b``'s run-in and a tick?"""
+        out = a.blend_m + max(a.extra_m, 0.0)
+        change = 0.0
+        if abs(a.speed - b.speed) > 1e-9:
+            change = self.braking.distance(a.speed, 0.0, b.speed, self.limits)
+            # a shaped command ends its change farther on, by the lead it loses
+            change += abs(a.speed - b.speed) * self.lead_s
+        # and a tick's travel: a turn starts at the nearest tick, the ticks' hold carries the
+        # base half a tick further than the engine's own profile
+        return out + change + b.blend_m + max(a.speed, b.speed) * self.dt <= leg + 1e-9
+
+    def _slower(
+        self,
+        k: int,
+        leg: float,
+        allowances: Sequence[tuple[float, float]],
+        glass: Glass,
+        margin: float,
+        shaper: Shaper | None,
+        lag_s: float,
+    ) -> tuple[Turn, Turn]:
+        """The turns at both ends of straight ``k`` (of ``leg`` m), each no faster than the
+        largest speed for which the straight :meth:`_fits` (bisection, 1 mm/s; the start and
+        the end stay at rest). A slower turn is gentler on the glass and cuts less; it is
+        kept within the liquid's ``margin`` and its corner's cut all the same."""
+        now = (self.turns[k], self.turns[k + 1])
+        inner = (k > 0, k + 1 < len(self.path) - 1)
+
+        def capped(cap: float) -> tuple[Turn, Turn] | None:
+            out = []
+            for turn, (theta, cut), free in zip(now, (allowances[k], allowances[k + 1]), inner):
+                if free and turn.speed > cap:
+                    turn = turn_profile(cap, theta, self.limits, glass, self.dt, shaper, lag_s)
+                    if turn.slosh_ratio > margin or turn.cut_m > cut:
+                        return None
+                out.append(turn)
+            return (out[0], out[1]) if self._fits(out[0], out[1], leg) else None
+
+        lo, hi = 0.0, max(now[0].speed, now[1].speed)
+        best = capped(lo) or (
+            Turn(0.0, 0.0, 0.0, 0.0) if inner[0] else now[0],
+            Turn(0.0, 0.0, 0.0, 0.0) if inner[1] else now[1],
+        )
+        while hi - lo > 1e-3:
+            mid = (lo + hi) / 2.0
+            pair = capped(mid)
+            if pair is not None:
+                lo, best = mid, pair
+            else:
+                hi = mid
+        return best
 
     @property
     def peak_turn_slosh(self) -> float:
         return max(t.slosh_ratio for t in self.turns)
+
+    def _track_base(self, motion: MotionState) -> None:
+        """Advance the model of the base's velocity by one tick: the command ``motion`` carries
+        was held over the last tick, and the base follows it through the first-order lag
+        (``wheels.motor_lag``), as the simulator's base does (``waiterbt/sim/base.py``)."""
+        vc = motion.velocity
+        vb = self._base_v
+        if vb is None or self.lag_s <= 0.0:
+            self._base_v = (vc[0], vc[1])
+            return
+        k = math.exp(-self.dt / self.lag_s)
+        self._base_v = (vc[0] + (vb[0] - vc[0]) * k, vc[1] + (vb[1] - vc[1]) * k)
+
+    def landing_offset(self, odometry: Vec, motion: MotionState) -> Vec:
+        """Where the command must end for the odometry to end on a point, relative to that
+        point: the command's position less where the odometry will be once the command, from
+        here on, and the base have come to rest (m, engine frame minus odometry frame).
+
+        The base follows the command through the first-order lag ``tau``, so its position
+        plus ``tau`` times its velocity moves exactly as the command's own position does; and
+        each tick's command is the engine's velocity at the tick's *end*, held over the tick,
+        which carries the base ``v dt / 2`` less far than the engine's smooth profile from
+        here to rest. Without drift the offset is the same at every tick; the odometry's drift
+        moves it, and the landing's target with it."""
+        vb = self._base_v if self._base_v is not None else motion.velocity
+        vc = motion.velocity
+        tau, half = self.lag_s, self.dt / 2.0 if self.lag_s > 0.0 else 0.0
+        final = (
+            odometry[0] + tau * vb[0] - half * vc[0],
+            odometry[1] + tau * vb[1] - half * vc[1],
+        )
+        x, y = motion.position
+        return (x - final[0], y - final[1])
+
+    def _landing_target(self, odometry: Vec, motion: MotionState) -> Vec:
+        """The landing's target in the engine's frame, on the line of ``heading`` through the
+        command (a position intent off the line of motion would stop first, docs/motion.md)."""
+        ox, oy = self.landing_offset(odometry, motion)
+        goal = self.path[-1]
+        x, y = motion.position
+        hx, hy = self.heading
+        along = (goal[0] + ox - x) * hx + (goal[1] + oy - y) * hy
+        return (x + along * hx, y + along * hy)
+
+    def _on_line(self, motion: MotionState) -> bool:
+        """Are the command's velocity and acceleration along ``heading`` (either may be 0)?"""
+        hx, hy = self.heading
+        for vx, vy in (motion.velocity, motion.acceleration):
+            n = math.hypot(vx, vy)
+            if n > 1e-12 and abs(vx * hy - vy * hx) > 1e-9 * n:
+                return False
+        return True
+
+    def _retarget(self, engine: MotionEngine, odometry: Vec, motion: MotionState) -> None:
+        """Move the landing's target where the belief now says the goal is, if it is off by
+        more than :data:`RETARGET_M` and the move costs at most :data:`RETARGET_TICKS` of a
+        tick: the time-optimal landing from the state the engine plans from to the new target
+        against the one to the old (a target moved in the last jerk phase of the braking costs
+        0.4-0.7 s, a nearer one once the braking has begun more: it would turn back)."""
+        assert self.landing is not None
+        new = self._landing_target(odometry, motion)
+        if math.dist(new, self.landing) <= RETARGET_M:
+            return
+        # planned from the command's state (the slosh profile: from its unshaped reference)
+        s = engine.reference or (*motion.position, *motion.velocity, *motion.acceleration)
+        old_s = sum(p.duration for p in self._planner.position(s, self.landing, self.limits)[:-1])
+        new_s = sum(p.duration for p in self._planner.position(s, new, self.limits)[:-1])
+        if new_s <= old_s + RETARGET_TICKS * self.dt:
+            self.landing = new
+            engine.move_to(*new)
 
     def _aim(self, engine: MotionEngine, belief: Vec, speed: float) -> None:
         self.heading = _unit(belief, self.path[self.leg + 1])
         engine.velocity(speed * self.heading[0], speed * self.heading[1])
         self.asked = speed
 
-    def _reaim(self, engine: MotionEngine, belief: Vec, corner: Vec, speed: float) -> None:
+    def _reaim(
+        self,
+        engine: MotionEngine,
+        belief: Vec,
+        corner: Vec,
+        speed: float,
+        room_m: float = math.inf,
+    ) -> None:
         """At cruising speed, steer at the corner again once the belief is off the line by
-        more than :data:`REAIM_DEG` (a small, jerk-limited turn)."""
+        more than :data:`REAIM_DEG` (a small, jerk-limited turn) -- unless the turn would not
+        be over within ``room_m`` (the way left before the landing starts on the line)."""
         u = _unit(belief, corner)
         if u[0] * self.heading[0] + u[1] * self.heading[1] < math.cos(math.radians(REAIM_DEG)):
+            if speed * self._turn_s(speed, self.heading, u) > room_m:
+                return
             self.heading = u
             engine.velocity(speed * u[0], speed * u[1])
             self.asked = speed
+
+    def _aim_last(
+        self, engine: MotionEngine, belief: Vec, odometry: Vec, motion: MotionState, top: float
+    ) -> None:
+        """Out of the last turn: land from here if the goal is within the landing's reach
+        already; else aim at the goal (and speed up to ``top``) if that change of velocity is
+        over before the landing must start; else speed up along the way the robot goes,
+        which keeps the motion on one line for the landing."""
+        goal = self.path[-1]
+        u = _unit(belief, goal)
+        vx, vy = motion.velocity
+        v = math.hypot(vx, vy)
+        landing = self._landing_target(odometry, motion)
+        room = _along(motion.position, landing, self.heading) - self.landing_reach_m
+        dv = math.hypot(top * u[0] - vx, top * u[1] - vy)
+        if room <= 0.0 and self._on_line(motion):
+            self.landing = landing  # within reach already: land from here
+            engine.move_to(*landing)
+            self.phase = "home"
+        elif (v + top) / 2.0 * self._change_s(dv) <= room:
+            self._aim(engine, belief, top)
+        else:
+            hx, hy = self.heading
+            engine.velocity(top * hx, top * hy)
+            self.asked = top
+
+    def _change_s(self, dv: float) -> float:
+        """How long the engine takes for a change of velocity of ``dv`` (m/s): one
+        jerk-limited change (shaped: the shaper's length more), plus a tick."""
+        a, j = self.limits.accel, self.limits.jerk
+        change = dv / a + a / j if dv * j >= a * a else 2.0 * math.sqrt(dv / j)
+        return change + self.shaper_s + self.dt
+
+    def _turn_s(self, speed: float, h0: Vec, h1: Vec) -> float:
+        """How long the engine takes to turn the velocity from ``speed`` along ``h0`` to
+        ``speed`` along ``h1`` (:meth:`_change_s`)."""
+        return self._change_s(speed * math.hypot(h1[0] - h0[0], h1[1] - h0[1]))
 
     def _cap(self, engine: MotionEngine, top: float) -> None:
         """Honour the speed cap ``top`` (m/s) on the way: slow down to it (the engine's
@@ -390,10 +614,15 @@ class PathFollower:
         """Set this tick's intent; True when the path is done. ``speed_cap`` (m/s) is a
         separate upper bound on the speed asked for (``waiterbt/nav/slowdown.py``: the free
         distance ahead), applied as ``min()`` with the top and corner speeds."""
+        self._track_base(motion)
+        odometry = belief
         # the odometry lags the commands by the motors' lag: carry the belief that far ahead
         cvx, cvy = motion.velocity
         belief = (belief[0] + cvx * self.lag_s, belief[1] + cvy * self.lag_s)
         top = min(self.limits.speed, speed_cap)
+        if self.phase == "home" and top < math.hypot(cvx, cvy) - 1e-9:
+            # a speed cap below the landing's speed: slow down to it by the velocity intents
+            self.phase, self.asked, self.landing = "brake", math.hypot(cvx, cvy), None
         if self.phase in ("cruise", "brake"):  # not in a turn: its blend is one change
             self._cap(engine, top)
         last = self.leg == len(self.path) - 2
@@ -411,15 +640,32 @@ class PathFollower:
             vx, vy = motion.velocity
             ax, ay = motion.acceleration
             v = vx * hx + vy * hy
+            need = self.braking.distance(v, ax * hx + ay * hy, nxt.speed, self.limits)
+            # a shaped command ends its braking farther on, by the lead it loses
+            need += (v - nxt.speed) * self.lead_s
+            landing = self._landing_target(odometry, motion) if last else None
+            # on the last straight, the way left before the landing starts on the line
+            room = math.inf
+            if landing is not None:
+                room = _along(motion.position, landing, self.heading) - self.landing_reach_m
             if self.phase == "cruise" and engine.reached and math.hypot(vx, vy) < 1e-9:
                 self._aim(engine, belief, top)  # stopped by someone else: set off again
             elif self.phase == "cruise" and engine.reached and rem > REAIM_MIN_M:
-                self._reaim(engine, belief, corner, top)
+                self._reaim(engine, belief, corner, top, room)
             if self.phase == "cruise":
-                need = self.braking.distance(v, ax * hx + ay * hy, nxt.speed, self.limits)
-                # a shaped command ends its braking farther on, by the lead it loses
-                need += (v - nxt.speed) * self.lead_s
-                if rem <= need + v * self.dt / 2.0:  # the nearest tick: off by < v dt / 2
+                if (
+                    landing is not None
+                    and top >= self.limits.speed  # no speed cap
+                    and self._on_line(motion)
+                    and room <= 0.0
+                ):
+                    # within the braking distance from the top speed: land on the goal, by a
+                    # position intent on the line (time-optimal from here: no slower than
+                    # braking at the last moment, which it does when that is quickest)
+                    self.landing = landing
+                    engine.move_to(*landing)
+                    self.phase = "home"
+                elif rem <= need + v * self.dt / 2.0:  # the nearest tick: off by < v dt / 2
                     self.asked = min(nxt.speed, top)
                     engine.velocity(self.asked * hx, self.asked * hy)
                     self.phase = "brake"
@@ -431,7 +677,9 @@ class PathFollower:
                     elif top > 0.0:  # stopped short by the speed cap, now lifted: go on
                         self._aim(engine, belief, top)
                         self.phase = "cruise"
-            elif rem <= max(v, 0.0) * self.dt / 2.0:
+            elif rem <= max(v, 0.0) * self.dt / 2.0 or (
+                nxt.speed <= 0.0 and engine.reached and math.hypot(vx, vy) < 1e-9
+            ):  # at the corner (or stopped before one taken from rest)
                 self.leg += 1
                 w = _unit(self.path[self.leg], self.path[self.leg + 1])
                 self.asked = min(nxt.speed, top)
@@ -439,8 +687,20 @@ class PathFollower:
                 self.heading = w
                 self.phase = "corner"
         if self.phase == "corner" and engine.reached:
-            self._aim(engine, belief, top)
             self.phase = "cruise"
+            if self.leg == len(self.path) - 2 and top >= self.limits.speed:
+                self._aim_last(engine, belief, odometry, motion, top)
+            else:
+                self._aim(engine, belief, top)
+        if self.phase == "home":
+            if engine.reached and math.hypot(*motion.velocity) < 1e-9:
+                # where the odometry comes to rest (the lag's last millimetres): no wait
+                vb = self._base_v or (0.0, 0.0)
+                belief = (odometry[0] + self.lag_s * vb[0], odometry[1] + self.lag_s * vb[1])
+                self.phase, self._waited = "settle", True
+            else:
+                self._retarget(engine, odometry, motion)
+                return False
         if self.phase == "settle" and self._wait > 0:
             self._wait -= 1
             return False

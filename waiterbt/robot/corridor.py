@@ -389,12 +389,15 @@ class ClearRule:
         speed = math.hypot(vx, vy)
         if speed > 0.0 and stop_m > 0.0:
             # the robot's own way: over the stopping distance whatever the plan, and over the
-            # whole range when it does not head along the path (it is off it)
+            # whole range when it does not head along the path (it is off it) -- unless the
+            # path's end is within the stopping distance: there the way to it is a few
+            # millimetres across the line the robot lands on (waiterbt/nav/follow.py)
             reach = stop_m
             if len(path) > 1:
                 px, py = path[1]
                 n = math.hypot(px, py)
-                if n > 1e-9 and (px * vx + py * vy) / (n * speed) < AGREE_COS:
+                arriving = len(path) == 2 and n <= stop_m
+                if n > 1e-9 and not arriving and (px * vx + py * vy) / (n * speed) < AGREE_COS:
                     reach = max(stop_m, self.range_m)
             ray = [(0.0, 0.0), (vx / speed * reach, vy / speed * reach)]
             near, sensor = corridor.along_path(ranges, ray, margin, outline, explained)
