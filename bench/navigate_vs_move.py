@@ -6,8 +6,9 @@ as ``move`` legs that stop at each corner (docs/navigation.md).
 
 Both run in ``missions/worlds/ballroom_empty.yaml`` with the default robot (odometry drift
 on), the limits of ``missions/evening.yaml`` and a resume-mode e-stop guard. The ``move``
-legs follow the path ``navigate`` follows (recorded from its path follower: its corners, in
-the odometry frame), so only the way of driving it differs. ``navigate``'s time is split
+legs follow the path ``navigate`` plans (recorded from it: its corners, in the odometry
+frame; navigate takes two corners close together as one, and drives the legs in brackets),
+so only the way of taking the corners differs. ``navigate``'s time is split
 into its path and the short move that closes the last gap to the place with the IR
 (docs/navigation.md#arriving-by-the-ir), which the ``move`` legs do not make; "faster"
 compares the paths. "bound": the legs' time over the whole path's rest-to-rest time (plus
@@ -32,7 +33,7 @@ from waiterbt.mission import load_mission
 from waiterbt.motion.limits import Limits, rest_to_rest_duration
 from waiterbt.motion.shaping import Shaper
 from waiterbt.motion.slosh import Glass
-from waiterbt.nav.follow import PathFollower
+from waiterbt.nav.follow import PathFollower, wider_corners
 from waiterbt.nav.planner import path_length
 from waiterbt.robot.profile import DEFAULT, RobotProfile
 from waiterbt.runtime.runner import RunOptions, run_mission
@@ -54,6 +55,14 @@ tree:
 
 #: the paths navigate's followers were given (odometry frame), in order
 FOLLOWED: list[list[tuple[float, float]]] = []
+#: the paths navigate planned (map frame), before it took close corners as one
+PLANNED: list[list[tuple[float, float]]] = []
+
+
+def recording_wider_corners(path, free, *args, **kwargs):  # type: ignore[no-untyped-def]
+    """navigate's :func:`~waiterbt.nav.follow.wider_corners`, recording the planned path."""
+    PLANNED.append([(float(x), float(y)) for x, y in path])
+    return wider_corners(path, free, *args, **kwargs)
 
 
 class RecordingFollower(PathFollower):
@@ -105,20 +114,26 @@ def main() -> None:
     world = load_world(WORLD)
     places = args.places or [f"table {k}" for k in range(1, 9)] + ["bar"]
     navigate_node.PathFollower = RecordingFollower  # type: ignore[misc]
+    navigate_node.wider_corners = recording_wider_corners
     print(
-        "| to | legs | navigate s (path + IR closing) | move legs s | faster (paths) | bound |"
+        "| to | legs (driven) | navigate s (path + IR closing) | move legs s | faster (paths) |"
+        " bound |"
         " collisions | peak slosh | belief error cm | gap off 0.45 m, cm (navigate / legs) |"
     )
     print("|---|---|---|---|---|---|---|---|---|---|")
     sums = [0.0, 0.0, 0.0]  # legs, navigate's paths, corners free: over trips with corners
     for place in places:
         FOLLOWED.clear()
+        PLANNED.clear()
         nav, closing_at = run(
             head.format(name="nav", world=WORLD) + f"    - navigate: {{to: {place}}}\n",
             args.seed,
             robot,
         )
-        path = FOLLOWED[0]
+        # the corners navigate planned, in the odometry frame (the start's)
+        sx, sy = world.start
+        path = [(x - sx, y - sy) for x, y in PLANNED[0]] if PLANNED else FOLLOWED[0]
+        taken = len(FOLLOWED[0]) - 1  # the legs navigate drove (close corners taken as one)
         legs = "".join(f"        - move: {{to: [{x:.6f}, {y:.6f}]}}\n" for x, y in path[1:])
         moves, _ = run(
             head.format(name="legs", world=WORLD) + "    - sequence:\n" + legs, args.seed, robot
@@ -130,7 +145,7 @@ def main() -> None:
         closing = nav["sim_time_s"] - closing_at
         replans = "" if len(FOLLOWED) == 1 else f", {len(FOLLOWED)} paths"
         print(
-            f"| {place} | {len(path) - 1} |"
+            f"| {place} | {len(path) - 1} ({taken}) |"
             f" {closing_at:.2f} + {closing:.2f} ({nav['status']}{replans}) |"
             f" {moves['sim_time_s']:.2f} ({moves['status']}) |"
             f" {moves['sim_time_s'] / closing_at:.3f}x |"

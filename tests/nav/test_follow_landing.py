@@ -118,3 +118,39 @@ def test_the_guard_lets_a_landing_finish_a_few_millimetres_across_its_line() -> 
     # still judged over its whole range when the path's end is farther than that
     far = SweptPath(((-1.0, 0.0), (0.018, 0.056)))
     assert rule.blocked(ranges, (0.0, 0.0), 0.005, 0.0, far, 0.035) is not None
+
+
+#: a path round a table's grown polygon (two small left turns 0.42 m apart), as the planner
+#: gives in the ballroom
+ROUND = [(0.0, 0.0), (3.0, 0.0), (3.4, 0.12), (5.5, 1.5)]
+
+
+def test_two_close_corners_are_taken_as_one_wider_corner_at_the_top_speed() -> None:
+    """Two small turns 0.42 m apart leave each blended turn only half of that straight: at
+    the wheels' top speed they were taken at 0.408 m/s. Taken as one corner where the legs
+    on either side meet (on the far side of the short straight from the table, the way there
+    inside the free space), the turn is taken at the top speed (cut 3.7 cm, rise 0.11 of the
+    freeboard) and the trip takes 14.6 s instead of 15.0 s."""
+    from waiterbt.nav.follow import wider_corners
+
+    shapely = pytest.importorskip("shapely")
+    free = shapely.box(-1.0, -1.0, 7.0, 3.0).difference(shapely.Point(3.2, 0.75).buffer(0.55))
+    assert shapely.covers(free, shapely.LineString(ROUND))
+    wide = wider_corners(ROUND, free)
+    assert len(wide) == 3 and wide[1] == pytest.approx((3.217, 0.0), abs=1e-3)
+    assert shapely.covers(free, shapely.LineString(wide))
+    tight = PathFollower(ROUND, TOP, Glass(), 0.5, 0.05, DT, lag_s=0.1)
+    one = PathFollower(wide, TOP, Glass(), 0.5, 0.05, DT, lag_s=0.1)
+    assert max(t.speed for t in tight.turns) < 0.42
+    assert one.turns[1].speed == pytest.approx(TOP.speed) and one.turns[1].slosh_ratio <= 0.5
+    assert _drive(wide, TOP)["t"] < _drive(ROUND, TOP)["t"] - 0.3
+
+
+def test_close_corners_stay_two_where_the_meeting_point_is_not_free() -> None:
+    from waiterbt.nav.follow import wider_corners
+
+    shapely = pytest.importorskip("shapely")
+    free = shapely.box(-1.0, -1.0, 7.0, 3.0).difference(shapely.Point(3.2, 0.75).buffer(0.55))
+    free = free.difference(shapely.box(3.1, -0.5, 3.3, 0.01))  # something there
+    assert shapely.covers(free, shapely.LineString(ROUND))
+    assert wider_corners(ROUND, free) == ROUND

@@ -263,6 +263,62 @@ def corner_room(path: Sequence[Vec], free: object) -> list[float]:
     return out
 
 
+def wider_corners(
+    path: Sequence[Vec], free: object, short_m: float = 1.0, off_m: float = 0.2
+) -> list[Vec]:
+    """``path`` with each pair of corners that turn the same way on either side of a straight
+    shorter than ``short_m`` taken as one corner, where the legs on either side meet (at
+    most ``off_m`` from that straight), when the way there stays inside ``free`` (a shapely
+    area: where the robot's centre keeps the planner's clearance). A shortest path rounds a
+    table's grown polygon by two small turns 0.4 m apart, which leave a blended turn only
+    half of that straight on either side: one turn of both angles has whole legs, and is
+    taken faster (docs/motion.md#corners-limited-by-the-liquid). The meeting point lies on
+    the far side of the short straight from the table, so the path keeps its clearance."""
+    import shapely
+
+    pts = [(float(p[0]), float(p[1])) for p in path]
+    k = 1
+    while k + 2 < len(pts):
+        a, b, c, d = pts[k - 1], pts[k], pts[k + 1], pts[k + 2]
+        meet = _meeting(a, b, c, d) if math.dist(b, c) < short_m else None
+        if meet is not None and _off_segment(meet, b, c) <= off_m:
+            way = shapely.LineString([b, meet, c])
+            if bool(shapely.covers(free, way)):
+                pts[k : k + 2] = [meet]
+                continue  # the new corner may pair with the next one
+        k += 1
+    return pts
+
+
+def _meeting(a: Vec, b: Vec, c: Vec, d: Vec) -> Vec | None:
+    """Where the line a -> b, on beyond ``b``, meets the line d -> c, on beyond ``c``, when
+    the turns at ``b`` and ``c`` go the same way; else None."""
+    u, w = _unit(a, b), _unit(c, d)
+    m = _unit(b, c)
+    turn1 = u[0] * m[1] - u[1] * m[0]
+    turn2 = m[0] * w[1] - m[1] * w[0]
+    if turn1 * turn2 <= 1e-12:
+        return None
+    den = u[0] * w[1] - u[1] * w[0]
+    if abs(den) < 1e-9:
+        return None
+    # b + s u = c - t w
+    ex, ey = c[0] - b[0], c[1] - b[1]
+    s = (ex * w[1] - ey * w[0]) / den
+    t = -(ex * u[1] - ey * u[0]) / den
+    if s < 0.0 or t < 0.0:
+        return None
+    return (b[0] + s * u[0], b[1] + s * u[1])
+
+
+def _off_segment(p: Vec, a: Vec, b: Vec) -> float:
+    """The distance from ``p`` to the segment a-b."""
+    dx, dy = b[0] - a[0], b[1] - a[1]
+    n2 = dx * dx + dy * dy
+    t = 0.0 if n2 == 0.0 else max(0.0, min(1.0, ((p[0] - a[0]) * dx + (p[1] - a[1]) * dy) / n2))
+    return math.hypot(a[0] + t * dx - p[0], a[1] + t * dy - p[1])
+
+
 class Braking:
     """Jerk-limited braking distances along a line (one reused 1-D Ruckig solver)."""
 

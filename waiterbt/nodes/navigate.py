@@ -12,7 +12,7 @@ from waiterbt.core.errors import Diagnostics
 from waiterbt.core.params import Param, ParamMarks
 from waiterbt.motion.slosh import Glass
 from waiterbt.nav import require
-from waiterbt.nav.follow import PathFollower, corner_room
+from waiterbt.nav.follow import PathFollower, corner_room, wider_corners
 from waiterbt.nodes.base import MotionLeaf
 from waiterbt.world.places import NavMap
 
@@ -364,6 +364,8 @@ class Navigate(MotionLeaf):
         # corners cut by corner_cut plus the room the free space leaves round each
         # (docs/motion.md#corners-limited-by-the-liquid); none on a step aside, nor on a way
         # round people (``planner`` None: only the fixed cut)
+        if not self.aside and planner is not None:
+            path = wider_corners(path, planner.free)  # two small turns close together: one
         room = None if self.aside or planner is None else corner_room(path, planner.free)
         odom = [self._to_odom(p) for p in path]
         self.follower = PathFollower(
