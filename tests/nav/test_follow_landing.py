@@ -136,7 +136,7 @@ def test_two_close_corners_are_taken_as_one_wider_corner_at_the_top_speed() -> N
     shapely = pytest.importorskip("shapely")
     free = shapely.box(-1.0, -1.0, 7.0, 3.0).difference(shapely.Point(3.2, 0.75).buffer(0.55))
     assert shapely.covers(free, shapely.LineString(ROUND))
-    wide = wider_corners(ROUND, free)
+    wide = wider_corners(ROUND, free, TOP)
     assert len(wide) == 3 and wide[1] == pytest.approx((3.217, 0.0), abs=1e-3)
     assert shapely.covers(free, shapely.LineString(wide))
     tight = PathFollower(ROUND, TOP, Glass(), 0.5, 0.05, DT, lag_s=0.1)
@@ -153,4 +153,14 @@ def test_close_corners_stay_two_where_the_meeting_point_is_not_free() -> None:
     free = shapely.box(-1.0, -1.0, 7.0, 3.0).difference(shapely.Point(3.2, 0.75).buffer(0.55))
     free = free.difference(shapely.box(3.1, -0.5, 3.3, 0.01))  # something there
     assert shapely.covers(free, shapely.LineString(ROUND))
-    assert wider_corners(ROUND, free) == ROUND
+    assert wider_corners(ROUND, free, TOP) == ROUND
+
+
+def test_close_corners_that_fit_at_the_top_speed_stay_two() -> None:
+    """At the evening's 0.3 m/s the two turns' run-ins (0.11 m each) fit in the 0.42 m
+    between them: taken as one the path would only be longer."""
+    from waiterbt.nav.follow import wider_corners
+
+    shapely = pytest.importorskip("shapely")
+    free = shapely.box(-1.0, -1.0, 7.0, 3.0).difference(shapely.Point(3.2, 0.75).buffer(0.55))
+    assert wider_corners(ROUND, free, Limits(0.3, 0.3, 0.5)) == ROUND

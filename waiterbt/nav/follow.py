@@ -264,23 +264,27 @@ def corner_room(path: Sequence[Vec], free: object) -> list[float]:
 
 
 def wider_corners(
-    path: Sequence[Vec], free: object, short_m: float = 1.0, off_m: float = 0.2
+    path: Sequence[Vec], free: object, limits: Limits, off_m: float = 0.2
 ) -> list[Vec]:
     """``path`` with each pair of corners that turn the same way on either side of a straight
-    shorter than ``short_m`` taken as one corner, where the legs on either side meet (at
-    most ``off_m`` from that straight), when the way there stays inside ``free`` (a shapely
-    area: where the robot's centre keeps the planner's clearance). A shortest path rounds a
-    table's grown polygon by two small turns 0.4 m apart, which leave a blended turn only
-    half of that straight on either side: one turn of both angles has whole legs, and is
-    taken faster (docs/motion.md#corners-limited-by-the-liquid). The meeting point lies on
-    the far side of the short straight from the table, so the path keeps its clearance."""
+    too short for both their turns at the top speed (their run-ins, ``L = v T / 2``, add up
+    to more than it) taken as one corner, where the legs on either side meet (at most
+    ``off_m`` from that straight), when the way there stays inside ``free`` (a shapely area:
+    where the robot's centre keeps the planner's clearance). A shortest path rounds a
+    table's grown polygon by two small turns 0.42 m apart: at 0.4879 m/s, 0.3 m/s², 0.5
+    m/s³ each blended turn gets only half of that straight and is taken at 0.36-0.38 m/s;
+    one turn of both angles has whole legs and is taken at the top speed
+    (docs/motion.md#corners-limited-by-the-liquid). The meeting point lies on the far side
+    of the short straight from the table, so the path keeps its clearance; the path is a
+    few centimetres longer, so corners that fit as they are stay as they are."""
     import shapely
 
     pts = [(float(p[0]), float(p[1])) for p in path]
     k = 1
     while k + 2 < len(pts):
         a, b, c, d = pts[k - 1], pts[k], pts[k + 1], pts[k + 2]
-        meet = _meeting(a, b, c, d) if math.dist(b, c) < short_m else None
+        runs = _run_in(turn_angle(a, b, c), limits) + _run_in(turn_angle(b, c, d), limits)
+        meet = _meeting(a, b, c, d) if math.dist(b, c) < runs else None
         if meet is not None and _off_segment(meet, b, c) <= off_m:
             way = shapely.LineString([b, meet, c])
             if bool(shapely.covers(free, way)):
@@ -288,6 +292,16 @@ def wider_corners(
                 continue  # the new corner may pair with the next one
         k += 1
     return pts
+
+
+def _run_in(theta: float, limits: Limits) -> float:
+    """A turn's run-in at the top speed: ``L = v T / 2`` (m), ``T`` the duration of the
+    jerk-limited change of velocity by ``theta`` (rad)."""
+    v = limits.speed
+    dv = 2.0 * v * math.sin(theta / 2.0)
+    a, j = limits.accel, limits.jerk
+    change = dv / a + a / j if dv * j >= a * a else 2.0 * math.sqrt(dv / j)
+    return v * change / 2.0
 
 
 def _meeting(a: Vec, b: Vec, c: Vec, d: Vec) -> Vec | None:

@@ -364,8 +364,8 @@ class Navigate(MotionLeaf):
         # corners cut by corner_cut plus the room the free space leaves round each
         # (docs/motion.md#corners-limited-by-the-liquid); none on a step aside, nor on a way
         # round people (``planner`` None: only the fixed cut)
-        if not self.aside and planner is not None:
-            path = wider_corners(path, planner.free)  # two small turns close together: one
+        if not self.aside and planner is not None:  # close turns as one where that is faster
+            path = wider_corners(path, planner.free, run.engine.limits)
         room = None if self.aside or planner is None else corner_room(path, planner.free)
         odom = [self._to_odom(p) for p in path]
         self.follower = PathFollower(
