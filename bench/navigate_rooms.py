@@ -57,6 +57,8 @@ class Social:
         self.radius = 0.0
         self.dt = 0.05
         self.why = ""
+        self.odom_err = math.nan
+        self.belief_err = math.nan
 
     def open(self, run) -> None:  # noqa: ANN001 - the RunView protocol
         self.radius = run.robot.radius_m
@@ -100,7 +102,18 @@ class Social:
         self.inside = intruding
 
     def close(self, run) -> None:  # noqa: ANN001
-        pass
+        # the belief's error at the end: the odometry's, and the map-corrected one's
+        # (waiterbt/nav/localise.py; the odometry's when nothing corrected it); the truth
+        # is in the start frame, as the odometry
+        truth, pose = run.truth, run.ctx.pose()
+        if truth is None:
+            return
+        self.odom_err = self.belief_err = math.dist(pose, (truth.x, truth.y))
+        loc = getattr(run.ctx, "_map_localiser", None)
+        if loc is not None:
+            x, y = loc.to_map(pose, applied=False)
+            start = loc.nav_map.start
+            self.belief_err = math.dist((x - start[0], y - start[1]), (truth.x, truth.y))
 
 
 MISSION = """\
@@ -167,6 +180,8 @@ def one(args: tuple[int, str]) -> dict:
         "intrusion_s": social.intrusion_ticks * social.dt,
         "intrusions": social.intrusions,
         "estop_log": social.estops,
+        "odom_err_m": social.odom_err,
+        "belief_err_m": social.belief_err,
     }
 
 
@@ -227,6 +242,14 @@ def main(argv: list[str] | None = None) -> int:
             f"{intr} episodes, {intr_s:.0f} s, {intr / hours:.1f} an hour, "
             f"in {sum(r['intrusions'] > 0 for r in rows)} runs"
         )
+    for key, what in (("odom_err_m", "odometry"), ("belief_err_m", "belief (map-corrected)")):
+        errs = [r[key] for r in rows if math.isfinite(r[key])]
+        if errs:
+            q = np.percentile(errs, [50, 95])
+            print(
+                f"{what} error at the end: median {q[0]:.3f} m, 95th percentile {q[1]:.3f} m, "
+                f"max {max(errs):.3f} m"
+            )
     print("| kind | rooms | home | e-stops | collisions |")
     print("|---|---|---|---|---|")
     for kind in KINDS:

@@ -13,6 +13,7 @@ from waiterbt.core.params import Param, ParamMarks
 from waiterbt.motion.slosh import Glass
 from waiterbt.nav import require
 from waiterbt.nav.follow import PathFollower, corner_room
+from waiterbt.nav.localise import localiser
 from waiterbt.nodes.base import MotionLeaf
 from waiterbt.world.places import NavMap
 
@@ -409,6 +410,7 @@ class Navigate(MotionLeaf):
                 return Status.FAILURE
         else:
             self.held_since = None
+        self._localise()
         return super().update()
 
     def _hold_ran_out(self, held_s: float) -> Status:
@@ -632,10 +634,25 @@ class Navigate(MotionLeaf):
         self._share([(bx, by), end], closing=True, expected_m=abs(off) + EXPECTED_SPARE_M)
 
     def _to_map(self, odom: tuple[float, float]) -> tuple[float, float]:
-        return self.nav_map.to_map(odom)
+        loc = localiser(self.run)  # corrected against the map (waiterbt/nav/localise.py)
+        return loc.to_map(odom) if loc is not None else self.nav_map.to_map(odom)
 
     def _to_odom(self, p: tuple[float, float]) -> tuple[float, float]:
-        return self.nav_map.to_odometry(p)
+        loc = localiser(self.run)
+        return loc.to_odometry(p) if loc is not None else self.nav_map.to_odometry(p)
+
+    def _localise(self) -> None:
+        """Fold this tick's IR into the map correction; a path being followed moves with the
+        correction's (smoothed) change (docs/navigation.md#localisation-against-the-map)."""
+        loc, run = localiser(self.run), self.run
+        if loc is None or run.obs is None:
+            return
+        before = loc.applied
+        loc.update(run.clock.now(), run.pose(), run.obs.ranges)
+        dx, dy = (float(v) for v in before - loc.applied)
+        if self.follower is not None and not self.closing and (dx or dy):
+            self.follower.path = [(x + dx, y + dy) for x, y in self.follower.path]
+            self._share(self.follower.path)
 
     def _speed_cap(self) -> float:
         """The speed cap (m/s) from the free distance along the shared path, the least over

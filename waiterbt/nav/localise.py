@@ -1,0 +1,236 @@
+"""Localisation against the map: a map -> odometry correction from the IR ranges.
+
+The odometry drifts (``docs/navigation.md#odometry-drift``), so the walls and tables of the
+map stand a few centimetres off where the belief puts them. As AMCL or a scan matcher does
+for a ROS robot, this module estimates the offset between the odometry frame and the map
+frame from the ranges the IR reads against the ranges the map predicts, and publishes it as
+a correction of the map <-> odometry transform
+(``docs/navigation.md#localisation-against-the-map``):
+
+    map = odometry + start + offset
+
+The odometry itself is never changed: what follows a path in the odometry frame (the
+follower, the guards judging the shared path) keeps one consistent belief, and only the
+transform the paths are planned through moves.
+
+- **The estimate** is a linear Kalman filter on ``offset`` (x, y; the robot never turns,
+  and the drift is in the wheels' distances, not in a heading) and on the odometry's
+  systematic error ``A`` (the offset changes by ``A`` times each displacement: a wheel's
+  radius off by a few per cent, ``SCALE_SIGMA``), so the offset is carried on where no wall
+  is in reach -- and undone on the way back. The uncertainty grows with the distance driven
+  (``A``'s share, and ``SLIP_M_PER_SQRT_M`` for the random part) and falls with each IR
+  reading the map explains.
+- **A reading** of sensor ``i`` is compared with the range the map predicts from the
+  corrected belief (the world model's ray casting against the map's shapes, through the
+  same 17 deg cone: :class:`~waiterbt.world.raycast.IRArray`); its sensitivity to the
+  offset is the predicted range's gradient (central differences of 1 cm).
+- **Gating**: a reading is used only if both it and the prediction are within the IR's
+  range, the prediction is smooth there (the two one-sided differences agree: no table's
+  edge or the cone's nearest ray switching between walls), the echo is not grazing (slope at
+  most ``MAX_SLOPE``), and its difference from the prediction is within ``GATE_SIGMAS``
+  standard deviations (at least ``GATE_MIN_M``) -- and never more than ``NEAR_MAX_M``
+  nearer than predicted: a reading that much nearer is something the map does not have in
+  front of the wall (a person), not drift.
+- **Applied smoothly**: the correction the paths are converted with (``applied``) follows
+  the estimate at most ``APPLY_MPS``, so a path being followed is moved under the robot by
+  at most a centimetre every update -- a re-aim of half a degree, never a jump.
+
+Only :class:`~waiterbt.robot.perception.Observation` is read (its odometry ``pose`` and
+``ranges``), the interface the simulator and the real and ROS drivers all fill: on the real
+robot the same correction runs from the Multiflex ranges.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from waiterbt.robot.profile import RobotProfile
+    from waiterbt.world.places import NavMap
+
+#: the odometry's systematic error: the offset changes by ``A`` times each displacement the
+#: odometry reports, ``A`` a 2 x 2 matrix fixed for the run (a wheel's effective radius off
+#: by a few per cent: ``wheel_scale`` of ``docs/navigation.md#odometry-drift``); its entries'
+#: prior standard deviation
+SCALE_SIGMA = 0.03
+#: ... and the random part (roller slip): the offset's standard deviation grows by this
+#: times the square root of the distance driven (m per sqrt(m))
+SLIP_M_PER_SQRT_M = 0.01
+#: one reading's standard deviation against the map (m): the IR's 1 cm noise plus the map's
+#: and the cone's approximation
+READING_SIGMA_M = 0.02
+#: a reading further from the prediction than this many standard deviations is not used ...
+GATE_SIGMAS = 3.0
+#: ... but the gate is never narrower than this (m)
+GATE_MIN_M = 0.04
+#: a reading more than this (m) nearer than the map predicts is something in front of the
+#: map's surface (a person), never used
+NEAR_MAX_M = 0.12
+#: the gradient of the predicted range: central differences of this step (m); a reading is
+#: used only if its one-sided differences agree to within ``SMOOTH_SLOPE`` ...
+STEP_M = 0.01
+SMOOTH_SLOPE = 0.3
+#: ... and the slope is at most this (a surface met at a grazing angle is not used)
+MAX_SLOPE = 2.5
+#: the correction the paths use follows the estimate at most this fast (m/s)
+APPLY_MPS = 0.05
+
+
+class MapLocaliser:
+    """The map -> odometry correction of one run, from the IR against the map.
+
+    Call :meth:`update` with each observation (odometry pose, IR ranges) and the mission
+    time; :attr:`estimate` is the filter's offset and :attr:`applied` the smoothed one the
+    paths are converted with (both m, added to ``odometry + start`` to give the map frame).
+    """
+
+    def __init__(self, nav_map: NavMap, robot: RobotProfile):
+        from waiterbt.world.geometry import build_scene
+        from waiterbt.world.raycast import IRArray
+
+        self.nav_map = nav_map
+        self.max_range_m = robot.ir.max_range_m
+        self.ir = IRArray(robot.ir, robot.radius_m, build_scene(nav_map.world))
+        #: the offset (m) and ``A`` (row by row)
+        self.state = np.zeros(6)
+        #: their covariance: the start pose is known, ``A`` is not
+        self.cov = np.diag([0.0, 0.0] + [SCALE_SIGMA**2] * 4)
+        self.applied = np.zeros(2)
+        self._last_pose: tuple[float, float] | None = None
+        self._last_t: float | None = None
+        self._prev: np.ndarray | None = None
+        self._none = (np.zeros((0, 2)), np.zeros(0))
+        #: readings used and gated out, for the tests and the benchmarks
+        self.used = 0
+        self.gated = 0
+
+    @property
+    def estimate(self) -> np.ndarray:
+        """The filter's offset (m)."""
+        return self.state[:2]
+
+    @property
+    def offset_cov(self) -> np.ndarray:
+        """The offset's covariance (m^2)."""
+        return self.cov[:2, :2]
+
+    def to_map(self, odom: Sequence[float], applied: bool = True) -> tuple[float, float]:
+        """``odom`` (odometry frame) in the map frame, corrected."""
+        c = self.applied if applied else self.estimate
+        s = self.nav_map.start
+        return (float(odom[0]) + s[0] + float(c[0]), float(odom[1]) + s[1] + float(c[1]))
+
+    def to_odometry(self, p: Sequence[float]) -> tuple[float, float]:
+        """``p`` (map frame) in the odometry frame, through the applied correction."""
+        s, c = self.nav_map.start, self.applied
+        return (float(p[0]) - s[0] - float(c[0]), float(p[1]) - s[1] - float(c[1]))
+
+    def predicted(self, x: float, y: float) -> np.ndarray:
+        """The ranges the map predicts for a robot at (x, y) of the map frame (m)."""
+        return self.ir.true_ranges(x, y, *self._none)
+
+    def rows(
+        self, here: tuple[float, float], ranges: Sequence[float] | np.ndarray
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        """The readings the map explains at ``here`` (map frame): their innovations
+        (reading less prediction, m), gradients (the prediction's change per metre of the
+        offset, one row each) and the sensors' indices; smooth, in range, not grazing."""
+        x, y = here
+        h = STEP_M
+        p0 = self.predicted(x, y)
+        px = (self.predicted(x + h, y), self.predicted(x - h, y))
+        py = (self.predicted(x, y + h), self.predicted(x, y - h))
+        r = np.asarray(ranges, dtype=float)
+        with np.errstate(invalid="ignore"):
+            gx = (px[0] - px[1]) / (2 * h)
+            gy = (py[0] - py[1]) / (2 * h)
+            smooth = (np.abs((px[0] - p0) - (p0 - px[1])) / h <= SMOOTH_SLOPE) & (
+                np.abs((py[0] - p0) - (p0 - py[1])) / h <= SMOOTH_SLOPE
+            )
+            finite = (
+                np.isfinite(r)
+                & np.isfinite(p0)
+                & np.isfinite(gx)
+                & np.isfinite(gy)
+                & (p0 <= self.max_range_m)
+                & (r <= self.max_range_m)
+            )
+        ok = finite & smooth & (np.hypot(gx, gy) <= MAX_SLOPE)
+        idx = np.flatnonzero(ok)
+        return r[idx] - p0[idx], np.column_stack([gx[idx], gy[idx]]), idx
+
+    def update(self, t: float, pose: tuple[float, float], ranges: Sequence[float]) -> None:
+        """One observation at mission time ``t``: the odometry ``pose`` and the IR
+        ``ranges``. A reading is used on the observation where it is new (it differs from
+        the last one): the IR frame is measured then, where the odometry is -- between
+        frames the array repeats its last (up to 0.16 s old on the Multiflex, a few
+        centimetres behind a moving robot). Then the offset is carried on by ``A`` times the
+        distance driven since the last update, the new readings the map explains are folded
+        in, and :attr:`applied` moves towards the estimate (at most ``APPLY_MPS``)."""
+        r = np.asarray(ranges, dtype=float)
+        prev, self._prev = self._prev, r
+        last_t, self._last_t = self._last_t, t
+        if prev is None or last_t is None or self._last_pose is None or prev.shape != r.shape:
+            self._last_pose = pose
+            return
+        with np.errstate(invalid="ignore"):
+            fresh = ~((r == prev) | (np.isnan(r) & np.isnan(prev)))
+        if fresh.any():
+            last = self._last_pose
+            dx, dy = pose[0] - last[0], pose[1] - last[1]
+            self._last_pose = pose
+            # predict: the offset moves by A times the displacement
+            f = np.eye(6)
+            f[0, 2:4] = (dx, dy)
+            f[1, 4:6] = (dx, dy)
+            self.state = f @ self.state
+            self.cov = f @ self.cov @ f.T
+            self.cov[:2, :2] += np.eye(2) * (SLIP_M_PER_SQRT_M**2 * math.hypot(dx, dy))
+            if self.cov[0, 0] + self.cov[1, 1] > 0.0:
+                self._fold(self.to_map(pose, applied=False), np.where(fresh, r, np.nan))
+        step = APPLY_MPS * max(t - last_t, 0.0)
+        gap = self.estimate - self.applied
+        n = float(np.hypot(*gap))
+        self.applied = self.applied + (gap if n <= step else gap * (step / n))
+
+    def _fold(self, here: tuple[float, float], ranges: Sequence[float] | np.ndarray) -> None:
+        """The Kalman update with the gated readings at ``here`` (map frame, the estimate's)."""
+        z, g, _ = self.rows(here, ranges)
+        if not len(z):
+            return
+        # the prediction grows by g . d when the true offset is d more than the estimate
+        p = self.cov[:2, :2]
+        spread = np.einsum("ij,jk,ik->i", g, p, g) + READING_SIGMA_M**2
+        gate = np.maximum(GATE_SIGMAS * np.sqrt(spread), GATE_MIN_M)
+        keep = (np.abs(z) <= gate) & (z >= -NEAR_MAX_M)
+        self.gated += int((~keep).sum())
+        z, g = z[keep], g[keep]
+        if not len(z):
+            return
+        self.used += len(z)
+        # the reading is the map's prediction at the true position, here + d (d: the true
+        # offset less the estimate), so r - p(here) = g . d
+        h = np.zeros((len(z), 6))
+        h[:, :2] = g
+        s = h @ self.cov @ h.T + np.eye(len(z)) * READING_SIGMA_M**2
+        k = self.cov @ h.T @ np.linalg.inv(s)
+        self.state = self.state + k @ z
+        self.cov = (np.eye(6) - k @ h) @ self.cov
+        self.cov = (self.cov + self.cov.T) / 2.0
+
+
+def localiser(run: object) -> MapLocaliser | None:
+    """The run's :class:`MapLocaliser` (made on first use), or None when the run has no map
+    or no observation yet. One per run, shared by every ``navigate`` of the mission."""
+    loc = getattr(run, "_map_localiser", None)
+    if loc is None:
+        nav_map = getattr(run, "nav_map", None)
+        if nav_map is None:
+            return None
+        loc = MapLocaliser(nav_map, run.robot)  # type: ignore[attr-defined]
+        setattr(run, "_map_localiser", loc)  # noqa: B010 - per-run state, not a context field
+    return loc
