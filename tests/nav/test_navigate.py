@@ -232,12 +232,15 @@ def test_at_the_bar_between_two_guests_navigate_arrives_by_the_ir(run, tmp_path,
 
 def test_a_point_is_not_measured_with_the_ir(run, tmp_path):
     # the same wrong map, to a point in front of the bar: a point has no surface to measure,
-    # so the robot stops where its belief says and the map's 25 cm error stays
+    # so the robot stops where its belief says and the map's 25 cm error stays. The belief is
+    # the odometry corrected against the map (docs/navigation.md#localisation-against-the-map):
+    # the tables on the way correct its 8 cm of drift, and the wrong bar, 25 cm off, is gated
+    # out, so the robot truly stands at the point (the odometry alone: 8 cm short)
     ran = run(with_wrong_map(tmp_path, "navigate: {to: [6.0, 8.5]}"), seed=3)
     assert ran.summary["status"] == "success"
     assert not any("the IR puts" in e for e in ran.trace["event"])
-    belief_y = ran.summary["final_pose"][1] + load_world(EMPTY_BALLROOM).start[1]
-    assert belief_y == pytest.approx(8.5, abs=0.02)
+    true_y = ran.summary["true_final_pose"][1] + load_world(EMPTY_BALLROOM).start[1]
+    assert true_y == pytest.approx(8.5, abs=0.02)
 
 
 def test_a_blocked_start_waits_and_plans_again_then_goes(run, tmp_path):

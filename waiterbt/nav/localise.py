@@ -28,9 +28,9 @@ transform the paths are planned through moves.
   range, the prediction is smooth there (the two one-sided differences agree: no table's
   edge or the cone's nearest ray switching between walls), the echo is not grazing (slope at
   most ``MAX_SLOPE``), and its difference from the prediction is within ``GATE_SIGMAS``
-  standard deviations (at least ``GATE_MIN_M``) -- and never more than ``NEAR_MAX_M``
-  nearer than predicted: a reading that much nearer is something the map does not have in
-  front of the wall (a person), not drift.
+  standard deviations (at least ``GATE_MIN_M``, at most ``GATE_MAX_M``) -- and never more
+  than ``NEAR_MAX_M`` nearer than predicted: a reading that much nearer is something the
+  map does not have in front of the wall (a person), not drift.
 - **Applied smoothly**: the correction the paths are converted with (``applied``) follows
   the estimate at most ``APPLY_MPS``, so a path being followed is moved under the robot by
   at most a centimetre every update -- a re-aim of half a degree, never a jump.
@@ -67,6 +67,9 @@ READING_SIGMA_M = 0.02
 GATE_SIGMAS = 3.0
 #: ... but the gate is never narrower than this (m)
 GATE_MIN_M = 0.04
+#: ... nor wider than this (m): a reading farther off the map than the drift ever puts it is
+#: the map being wrong there (a table moved) or something in front, not the drift
+GATE_MAX_M = 0.15
 #: a reading more than this (m) nearer than the map predicts is something in front of the
 #: map's surface (a person), never used
 NEAR_MAX_M = 0.12
@@ -205,7 +208,7 @@ class MapLocaliser:
         # the prediction grows by g . d when the true offset is d more than the estimate
         p = self.cov[:2, :2]
         spread = np.einsum("ij,jk,ik->i", g, p, g) + READING_SIGMA_M**2
-        gate = np.maximum(GATE_SIGMAS * np.sqrt(spread), GATE_MIN_M)
+        gate = np.clip(GATE_SIGMAS * np.sqrt(spread), GATE_MIN_M, GATE_MAX_M)
         keep = (np.abs(z) <= gate) & (z >= -NEAR_MAX_M)
         self.gated += int((~keep).sum())
         z, g = z[keep], g[keep]

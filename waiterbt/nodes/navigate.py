@@ -651,8 +651,11 @@ class Navigate(MotionLeaf):
         loc.update(run.clock.now(), run.pose(), run.obs.ranges)
         dx, dy = (float(v) for v in before - loc.applied)
         if self.follower is not None and not self.closing and (dx or dy):
+            # the guards get it again only if they judge it now (not a way round offered)
+            mine = self.shared is not None and self.shared.points == tuple(self.follower.path)
             self.follower.path = [(x + dx, y + dy) for x, y in self.follower.path]
-            self._share(self.follower.path)
+            if mine:
+                self._share(self.follower.path)
 
     def _speed_cap(self) -> float:
         """The speed cap (m/s) from the free distance along the shared path, the least over
