@@ -174,3 +174,17 @@ def test_rooms_the_drift_had_e_stopped_go_and_come_home_without_one(seed, kind):
     assert summary["status"] == "success"
     assert summary["estops"] == 0 and summary["collisions"] == 0
     assert math.hypot(*summary["true_final_pose"]) < 0.5
+
+
+def test_the_drivers_marks_are_not_readings(tmp_path):
+    # every driver (the simulator, the Multiflex, --driver ros / ros2) reports -inf for too
+    # close, +inf for nothing seen and NaN for no data (waiterbt/robot/perception.py): none of
+    # them is compared with the map
+    loc = _localiser(tmp_path)
+    here = (2.0, 0.45)
+    good = loc.predicted(*here)
+    _, _, all_idx = loc.rows(here, good)
+    marked = good.copy()
+    marked[all_idx[:3]] = (-math.inf, math.inf, math.nan)
+    _, _, idx = loc.rows(here, marked)
+    assert set(idx.tolist()) == set(all_idx[3:].tolist())
