@@ -37,7 +37,7 @@ HOME_M = 0.5
 #: a guest's rim this near the robot's while the robot moves is a personal-space intrusion (m)
 PERSONAL_M = 0.45
 #: the trace events in which navigate says why it fails
-REASONS = ("blocked for", "no free path for", "stuck for", "no way round")
+REASONS = ("blocked for", "no free path for", "stuck for", "no way round", "no progress for")
 #: the robot moves when its true speed is above this (m/s)
 MOVING_MPS = 0.01
 

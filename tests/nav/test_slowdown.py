@@ -134,3 +134,46 @@ def test_a_step_aside_among_guests_keeps_off_the_walls_the_ir_cannot_see():
     assert kind == "two_rooms"
     assert summary["collisions"] == 0
     assert summary["status"] in ("success", "failure")
+
+
+class _Events:
+    """A recorder keeping every trace event of a run."""
+
+    def __init__(self) -> None:
+        self.events: list[tuple[float, str]] = []
+
+    def open(self, run) -> None:  # noqa: ANN001 - the RunView protocol
+        pass
+
+    def tick(self, run, record) -> None:  # noqa: ANN001
+        self.events += [(record.t, e) for e in record.events]
+
+    def close(self, run) -> None:  # noqa: ANN001
+        pass
+
+
+def test_no_progress_towards_the_goal_fails_with_its_reason_instead_of_freezing():
+    # generated crowded lounge 81 (bench/navigate_rooms.py): e-stopped every 10-20 s between
+    # the same few spots among the guests, each hold shorter than blocked_timeout, so the
+    # route ran the whole 600 s and ended 'completed' 3.7 m from home (39 e-stops). Now the
+    # progress watch fails the leg when the way left has not shrunk by 0.5 m for 45 s
+    sys.path.insert(0, str(ROOT / "bench"))
+    import navigate_rooms
+
+    import waiterbt
+    from waiterbt.nodes.navigate import PROGRESS_S
+
+    events = _Events()
+    with tempfile.TemporaryDirectory() as tmp:
+        text, kind, _ = navigate_rooms.route(81, "crowded", Path(tmp))
+        summary = waiterbt.run_mission(
+            waiterbt.load_mission(text), seed=81, recorders=[events]
+        ).as_dict()
+    assert kind == "lounge"
+    assert summary["status"] == "failure"
+    assert summary["collisions"] == 0
+    reasons = [
+        (t, e) for t, e in events.events if e == f"navigate: no progress for {PROGRESS_S:g} s"
+    ]
+    assert len(reasons) == 1
+    assert summary["sim_time_s"] < 300.0

@@ -71,6 +71,14 @@ TOUCH_SPARE_M = 0.03
 #: the belief within ``ARRIVED_BELIEF_M``: it is there (m)
 ARRIVED_M = 0.12
 ARRIVED_BELIEF_M = 0.15
+#: the progress watch (docs/navigation.md#the-progress-watch): the length of the map's own
+#: path from the belief to the goal (m) is measured every ``PROGRESS_EVERY_S`` (s); when it
+#: has not fallen ``PROGRESS_M`` (m) below the least measured so far for ``PROGRESS_S`` (s),
+#: navigate fails (``navigate: no progress for 45 s``) -- whatever it was doing (held,
+#: stepping aside, a way round that meets the next guest), so no run freezes to the end
+PROGRESS_M = 0.5
+PROGRESS_S = 45.0
+PROGRESS_EVERY_S = 1.0
 
 
 class Navigate(MotionLeaf):
@@ -193,6 +201,13 @@ class Navigate(MotionLeaf):
         #: stopped short of something on the path by the speed cap, since (mission s)
         self.capped_since: float | None = None
         self._bearings: np.ndarray | None = None  # the IR's bearings (rad)
+        #: the progress watch: the goal (map frame) of the latest plan, the least remaining
+        #: length measured towards it (m), when it last fell by ``PROGRESS_M``, and when it
+        #: was last measured (mission s)
+        self.goal: tuple[float, float] | None = None
+        self.best_m = math.inf
+        self.best_at = 0.0
+        self.measured_at = -math.inf
 
     def planner_static(self) -> PathPlanner:
         """The map's own planner (without the people seen now), built once."""
@@ -280,6 +295,10 @@ class Navigate(MotionLeaf):
                 self.stuck_since = self.started_at
         else:
             self.stuck, self.stuck_since = 0, None
+        if run.counters.estops <= self.started_estops or last is None:
+            # a fresh start (not started over by an e-stop): the progress watch starts afresh
+            self.goal, self.best_m, self.best_at = None, math.inf, run.clock.now()
+            self.measured_at = -math.inf
         estops = run.counters.estops
         self.started, self.started_at, self.started_estops = here, run.clock.now(), estops
         super().initialise()
@@ -324,6 +343,8 @@ class Navigate(MotionLeaf):
         self.aside = False
         self.closing = False  # planned afresh (after a hold, too): not the last move any more
         self._share(None)
+        if path is not None:
+            self.goal = path[-1]
         if path is not None and self._wait_out_detour(planner, here, path):
             self.follower = None
             run.engine.stop("smooth")
@@ -443,6 +464,10 @@ class Navigate(MotionLeaf):
             self.feedback_message = "stuck: e-stopped at every start"
             self.stuck, self.stuck_since = 0, None
             return Status.FAILURE
+        if self._no_progress(now):
+            run.emit(f"navigate: no progress for {PROGRESS_S:g} s")
+            self.feedback_message = "no progress towards the goal"
+            return Status.FAILURE
         since = self.no_path_since
         waiting = self.follower is None or self.aside
         if since is not None and waiting and now - since >= self.blocked_timeout_s - 1e-9:
@@ -475,6 +500,26 @@ class Navigate(MotionLeaf):
                 return Status.RUNNING
             return Status.SUCCESS if not self._close_by_ir() else Status.RUNNING
         return Status.RUNNING
+
+    def _no_progress(self, now: float) -> bool:
+        """The progress watch: has the length of the map's own path from the belief to the
+        goal of the latest plan not fallen ``PROGRESS_M`` below its least for
+        ``PROGRESS_S``? Measured every ``PROGRESS_EVERY_S``; the straight distance where the
+        map's planner finds no path from where the robot stands (inside the clearance)."""
+        if now - self.measured_at < PROGRESS_EVERY_S - 1e-9:
+            return False
+        self.measured_at = now
+        goal = self.goal
+        if goal is None:
+            return now - self.best_at >= PROGRESS_S - 1e-9
+        from waiterbt.nav.planner import path_length
+
+        here = self._to_map(self.run.pose())
+        path = self.planner_static().plan(here, goal)
+        left = path_length(path) if path is not None else math.dist(here, goal)
+        if left <= self.best_m - PROGRESS_M or left <= PROGRESS_M:
+            self.best_m, self.best_at = left, now
+        return now - self.best_at >= PROGRESS_S - 1e-9
 
     def _offer_way_round(self) -> None:
         """Held by a guard (someone stands in the way): plan round the people seen now -- the
