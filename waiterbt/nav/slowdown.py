@@ -19,8 +19,14 @@ speeds (``docs/navigation.md#slowing-down-before-people``).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from waiterbt.motion.limits import Limits, stopping_distance
+
+if TYPE_CHECKING:
+    from waiterbt.nodes.run_context import MissionContext as RunContext
+    from waiterbt.robot.corridor import SweptPath
 
 #: the cap stops the robot this far outside the guard's range (m): the IR's noise, a tick's
 #: travel and a guest's small step
@@ -59,3 +65,19 @@ def speed_cap(free_m: float, range_m: float, limits: Limits, lag_s: float, dt: f
             hi = mid
     cap = math.floor(lo / CAP_STEP_MPS) * CAP_STEP_MPS
     return cap if cap >= CAP_MIN_MPS else 0.0
+
+
+def path_cap(run: RunContext, swept: SweptPath, ranges: Sequence[float]) -> float:
+    """The speed cap (m/s) for the path ``swept`` a leaf shares, from the free distance along
+    it over ``ranges`` (the echoes to slow down for: the people), the least over the run's
+    corridor guards (:func:`speed_cap`); ``inf`` when nothing is on it."""
+    cap = math.inf
+    lag = run.robot.wheels.motor_lag_s
+    pose = run.pose()
+    for rule in run.guard.clear_rules():
+        if rule.sensors != "corridor":
+            continue
+        free = rule.free_along(ranges, pose, swept)
+        if free == free:  # NaN (no data): the guard's to judge
+            cap = min(cap, speed_cap(free, rule.range_m, run.engine.limits, lag, run.dt_s))
+    return cap

@@ -691,7 +691,7 @@ class Navigate(MotionLeaf):
         if swept is None or run.obs is None or self.closing:
             return math.inf
         from waiterbt.nav.people import unexplained_mask
-        from waiterbt.nav.slowdown import speed_cap
+        from waiterbt.nav.slowdown import path_cap
 
         pose = run.pose()
         ranges = run.obs.ranges
@@ -706,15 +706,7 @@ class Navigate(MotionLeaf):
             return math.inf  # nobody the map does not know: the path keeps off the rest
         # only the people: what the map explains the planner keeps off the path already
         people = tuple(r if m else math.inf for r, m in zip(ranges, mask))
-        cap = math.inf
-        lag = run.robot.wheels.motor_lag_s
-        for rule in run.guard.clear_rules():
-            if rule.sensors != "corridor":
-                continue
-            free = rule.free_along(people, pose, swept)
-            if free == free:  # NaN (no data): the guard's to judge
-                cap = min(cap, speed_cap(free, rule.range_m, run.engine.limits, lag, run.dt_s))
-        return cap
+        return path_cap(run, swept, people)
 
     def _share(
         self,

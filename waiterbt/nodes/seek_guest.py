@@ -124,6 +124,7 @@ class SeekGuest(MotionLeaf):
         #: guests seen and not yet served: [x, y, when last seen] in the map frame
         self.sightings: list[list[float]] = []
         self.roam_sighting: list[float] | None = None  # the one the roaming path heads for
+        self.shared: Any = None  # the roaming path shared with the guards now
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
@@ -179,8 +180,51 @@ class SeekGuest(MotionLeaf):
     def command(self) -> None:
         """Start (or resume after a hold): roam on, or aim at the guest again."""
         self.follower = None
+        self._share(None)
         self.aim = None
         self.backing = False
+
+    def terminate(self, new_status: Status) -> None:
+        if self._grant is not None:
+            self._grant.withdraw()
+        self.shared = None
+        super().terminate(new_status)
+
+    def _share(self, odom: list[tuple[float, float]] | None) -> None:
+        """Share the roaming path followed now (odometry frame; None: none) with the guards
+        (``waiterbt/bt/hold.py``): they judge the path the robot will sweep, as for
+        ``navigate`` (``docs/navigation.md#the-guard-and-the-planner-share-the-path``)."""
+        grant = self._grant
+        self.shared = None
+        if grant is None:
+            return
+        if odom is None:
+            grant.withdraw()
+            return
+        from waiterbt.robot.corridor import SweptPath
+
+        self.shared = SweptPath(tuple(odom), "", (), 0.0)
+        grant.share(self.shared)
+
+    def _speed_cap(self) -> float:
+        """The roaming path's speed cap (m/s) from the free distance along it to the people
+        the IR sees -- every echo the map does not explain, guests served or left alone
+        included (``waiterbt/nav/slowdown.py``); ``inf`` when none is on it."""
+        run = self.run
+        if self.shared is None or run.obs is None or self.outlines is None:
+            return math.inf
+        from waiterbt.nav.people import unexplained_mask
+        from waiterbt.nav.slowdown import path_cap
+
+        ranges = run.obs.ranges
+        here = self.nav_map.to_map(run.pose())
+        mask = unexplained_mask(
+            self.outlines, here, ranges, self._bearings, run.robot.radius_m, self.explained_m
+        )
+        if not mask.any():
+            return math.inf
+        people = tuple(r if m else math.inf for r, m in zip(ranges, mask))
+        return path_cap(run, self.shared, people)
 
     # --- what the robot sees ----------------------------------------------------------------
     def unexplained(self) -> list[tuple[float, float]]:
@@ -301,6 +345,7 @@ class SeekGuest(MotionLeaf):
                 return Status.RUNNING
             self.aim = u
             self.follower = None
+            self._share(None)
             speed = run.engine.limits.speed
             run.engine.velocity(speed * u[0], speed * u[1])
         return Status.RUNNING
@@ -379,8 +424,24 @@ class SeekGuest(MotionLeaf):
                 cache=self.turns,
                 lag_s=run.robot.wheels.motor_lag_s,
             )
-        if self.follower.step(run.engine, run.pose(), run.motion):
+            self._share(odom)  # the guards judge this path, and its people cap the speed
+        cap = self._speed_cap()
+        if cap == 0.0 and not run.moving():
+            # stopped short of someone on the way (a guest served, or one by the furniture):
+            # that way is taken for now, as after an e-stop; roam elsewhere
+            run.emit("seek_guest: stopped short of someone on the way; roaming elsewhere")
+            if self.roam_cell is not None:
+                self.seen[self.roam_cell] = run.clock.now()
+            if self.roam_sighting is not None and self.roam_sighting in self.sightings:
+                self.sightings.remove(self.roam_sighting)
+            self.roam_cell = self.roam_sighting = None
+            self.follower = None
+            self._share(None)
+            self.roam_tried_at = run.clock.now()
+            return Status.RUNNING
+        if self.follower.step(run.engine, run.pose(), run.motion, cap):
             self.follower = None  # there: roam on to the next point
+            self._share(None)
             if self.roam_sighting is not None and self.roam_sighting in self.sightings:
                 self.sightings.remove(self.roam_sighting)  # there, and nobody seen: gone
             self.roam_sighting = None
