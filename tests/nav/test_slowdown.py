@@ -177,3 +177,20 @@ def test_no_progress_towards_the_goal_fails_with_its_reason_instead_of_freezing(
     ]
     assert len(reasons) == 1
     assert summary["sim_time_s"] < 300.0
+
+
+def test_stuck_against_someone_pressed_to_the_robot_steps_aside_rather_than_freezing():
+    # the evening in generated crowded restaurant 8: on the way to the bar a guest stood
+    # pressed against the robot's back-left (sensor 5 at -inf / 5 cm); every new plan brushed
+    # them and e-stopped ('e-stopped again where it started'), 'stuck for 20 s', and the
+    # mission's next try started the same way: the robot moved less than 5 cm in 60 s and the
+    # run ended 'held' after 351 s (with the roam's shared path, 27d7071). Now the second
+    # such start in a row with an echo nearer than 0.1 m steps aside first
+    import waiterbt
+
+    mission = waiterbt.load_mission(ROOT / "missions" / "evening.yaml")
+    summary = waiterbt.run_mission(
+        mission, seed=8, world=ROOT / "missions" / "worlds" / "restaurants.yaml", duration=420
+    ).as_dict()
+    assert summary["status"] == "completed"
+    assert summary["collisions"] == 0 and not summary["spilled"]

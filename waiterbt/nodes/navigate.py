@@ -52,6 +52,11 @@ DETOUR_WAIT_S = 3.0
 STUCK_M = 0.1
 STUCK_WAIT_S = 1.0
 STUCK_WAIT_MAX_S = 8.0
+#: ... and from the ``STUCK_ASIDE``-th such start in a row, with an echo nearer than
+#: ``PRESSED_M`` (m: someone pressed against the robot, whom each new plan brushes), it first
+#: steps aside (the clearest way, as when no path starts clear) before it plans again
+STUCK_ASIDE = 2
+PRESSED_M = 0.1
 #: closing on a named place by ``off``, an echo within ``|off|`` plus this (m) of the map's
 #: outline of it is the place's own (the IR put it there), which the guards expect and do not
 #: judge
@@ -316,6 +321,17 @@ class Navigate(MotionLeaf):
                 self.follower = None
                 run.engine.stop("smooth")
                 return
+        if (
+            self.stuck >= STUCK_ASIDE
+            and self.follower is None
+            and not self.aside
+            and run.obs is not None
+            and any(r < PRESSED_M for r in run.obs.ranges)  # -inf counts, NaN never
+            and self._step_aside("navigate: stuck; stepping aside")
+        ):
+            # e-stopped again and again where it started (someone pressed against the robot
+            # beside its way, which each new plan brushes): stepping away first, then plan
+            return
         nav_map = self.nav_map
         planner = self._planner()
         here = self._to_map(run.pose())
@@ -377,6 +393,27 @@ class Navigate(MotionLeaf):
             self.no_path_since = None
             run.emit(f"navigate: {len(path) - 1} legs to {self._label()}")
         self._follow(path, planner)
+
+    def _step_aside(self, why: str) -> bool:
+        """Start a step aside (up to 0.3 m the clearest way, ``escape_path``) if there is
+        one; False when there is none."""
+        from waiterbt.nav.people import escape_path
+        from waiterbt.robot.corridor import Corridor
+
+        run = self.run
+        if self.corridor is None:
+            self.corridor = Corridor(run.robot)
+        ranges = run.obs.ranges if run.obs is not None else ()
+        here = self._to_map(run.pose())
+        path = escape_path(self.corridor, self.planner_touch(), ranges, here)
+        if path is None:
+            return False
+        self.planned_at = run.clock.now()
+        self.closing = False
+        self.aside = True
+        run.emit(why)
+        self._follow(path)
+        return True
 
     def _follow(self, path: list[tuple[float, float]], planner: PathPlanner | None = None) -> None:
         """Start following ``path`` (map frame) and share it with the guards."""
