@@ -156,7 +156,7 @@ def test_no_progress_towards_the_goal_fails_with_its_reason_instead_of_freezing(
     # generated crowded lounge 81 (bench/navigate_rooms.py): e-stopped every 10-20 s between
     # the same few spots among the guests, each hold shorter than blocked_timeout, so the
     # route ran the whole 600 s and ended 'completed' 3.7 m from home (39 e-stops). Now the
-    # progress watch fails the leg when the way left has not shrunk by 0.5 m for 45 s
+    # progress watch fails the leg when the way left has not shrunk by 0.5 m for 90 s
     sys.path.insert(0, str(ROOT / "bench"))
     import navigate_rooms
 

@@ -79,10 +79,10 @@ ARRIVED_BELIEF_M = 0.15
 #: the progress watch (docs/navigation.md#the-progress-watch): the length of the map's own
 #: path from the belief to the goal (m) is measured every ``PROGRESS_EVERY_S`` (s); when it
 #: has not fallen ``PROGRESS_M`` (m) below the least measured so far for ``PROGRESS_S`` (s),
-#: navigate fails (``navigate: no progress for 45 s``) -- whatever it was doing (held,
+#: navigate fails (``navigate: no progress for 90 s``) -- whatever it was doing (held,
 #: stepping aside, a way round that meets the next guest), so no run freezes to the end
 PROGRESS_M = 0.5
-PROGRESS_S = 45.0
+PROGRESS_S = 90.0
 PROGRESS_EVERY_S = 1.0
 
 
