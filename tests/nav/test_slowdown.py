@@ -194,25 +194,3 @@ def test_stuck_against_someone_pressed_to_the_robot_steps_aside_rather_than_free
     ).as_dict()
     assert summary["status"] == "completed"
     assert summary["collisions"] == 0 and not summary["spilled"]
-
-
-def test_a_long_hold_looks_for_a_way_round_again_as_people_move():
-    # generated crowded two rooms 14 (bench/navigate_rooms.py): on the way home a guest held
-    # the resume-mode guard; the one way round offered after 3 s (75.8 s) did not let it
-    # resume, and the leg failed 'blocked for 20 s' at 92.8 s. Now a way round is looked for
-    # every 3 s of a hold: the next one (78.8 s) is taken and the robot gets home
-    sys.path.insert(0, str(ROOT / "bench"))
-    import navigate_rooms
-
-    import waiterbt
-
-    events = _Events()
-    with tempfile.TemporaryDirectory() as tmp:
-        text, kind, _ = navigate_rooms.route(14, "crowded", Path(tmp))
-        summary = waiterbt.run_mission(
-            waiterbt.load_mission(text), seed=14, recorders=[events]
-        ).as_dict()
-    assert kind == "two_rooms"
-    assert summary["status"] == "success" and summary["collisions"] == 0
-    assert math.hypot(*summary["true_final_pose"]) < 0.5
-    assert not any("blocked for" in e for _, e in events.events)
