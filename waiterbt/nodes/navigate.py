@@ -186,7 +186,6 @@ class Navigate(MotionLeaf):
         self.follower: PathFollower | None = None
         self.held_since: float | None = None
         self.offered = False  # a way round the people has been offered in this hold
-        self.offered_at = 0.0  # ... last at (mission s): offered again every HELD_REPLAN_S
         self.no_path_since: float | None = None  # waiting for a way on since (mission s)
         self.planned_at = 0.0
         self.closing = False  # the last, IR-measured short move (or stop) at a named place
@@ -459,10 +458,8 @@ class Navigate(MotionLeaf):
             if hold.state is HoldState.ABORTED:
                 return self._hold_ran_out(now - self.held_since)
             timeouts = [r.hold_timeout_s for r in run.guard.clear_rules() if r.hold_timeout_s]
-            last = self.offered_at if self.offered else self.held_since
-            if not timeouts and now - last >= HELD_REPLAN_S - 1e-9:
-                # people move and the view changes: look for a way round again every 3 s
-                self.offered, self.offered_at = True, now
+            if not timeouts and not self.offered and now - self.held_since >= HELD_REPLAN_S - 1e-9:
+                self.offered = True
                 self._offer_way_round()
             if now - self.held_since >= self.blocked_timeout_s - 1e-9:
                 run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
