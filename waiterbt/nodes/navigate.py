@@ -53,6 +53,11 @@ DETOUR_WAIT_S = 3.0
 STUCK_M = 0.1
 STUCK_WAIT_S = 1.0
 STUCK_WAIT_MAX_S = 8.0
+#: ... and from the ``STUCK_ASIDE``-th such start in a row, with an echo nearer than
+#: ``PRESSED_M`` (m: someone pressed against the robot, whom each new plan brushes), it first
+#: steps aside (the clearest way, as when no path starts clear) before it plans again
+STUCK_ASIDE = 2
+PRESSED_M = 0.1
 #: closing on a named place by ``off``, an echo within ``|off|`` plus this (m) of the map's
 #: outline of it is the place's own (the IR put it there), which the guards expect and do not
 #: judge
@@ -72,6 +77,14 @@ TOUCH_SPARE_M = 0.03
 #: the belief within ``ARRIVED_BELIEF_M``: it is there (m)
 ARRIVED_M = 0.12
 ARRIVED_BELIEF_M = 0.15
+#: the progress watch (docs/navigation.md#the-progress-watch): the length of the map's own
+#: path from the belief to the goal (m) is measured every ``PROGRESS_EVERY_S`` (s); when it
+#: has not fallen ``PROGRESS_M`` (m) below the least measured so far for ``PROGRESS_S`` (s),
+#: navigate fails (``navigate: no progress for 90 s``) -- whatever it was doing (held,
+#: stepping aside, a way round that meets the next guest), so no run freezes to the end
+PROGRESS_M = 0.5
+PROGRESS_S = 90.0
+PROGRESS_EVERY_S = 1.0
 
 
 class Navigate(MotionLeaf):
@@ -194,6 +207,13 @@ class Navigate(MotionLeaf):
         #: stopped short of something on the path by the speed cap, since (mission s)
         self.capped_since: float | None = None
         self._bearings: np.ndarray | None = None  # the IR's bearings (rad)
+        #: the progress watch: the goal (map frame) of the latest plan, the least remaining
+        #: length measured towards it (m), when it last fell by ``PROGRESS_M``, and when it
+        #: was last measured (mission s)
+        self.goal: tuple[float, float] | None = None
+        self.best_m = math.inf
+        self.best_at = 0.0
+        self.measured_at = -math.inf
 
     def planner_static(self) -> PathPlanner:
         """The map's own planner (without the people seen now), built once."""
@@ -281,6 +301,10 @@ class Navigate(MotionLeaf):
                 self.stuck_since = self.started_at
         else:
             self.stuck, self.stuck_since = 0, None
+        if run.counters.estops <= self.started_estops or last is None:
+            # a fresh start (not started over by an e-stop): the progress watch starts afresh
+            self.goal, self.best_m, self.best_at = None, math.inf, run.clock.now()
+            self.measured_at = -math.inf
         estops = run.counters.estops
         self.started, self.started_at, self.started_estops = here, run.clock.now(), estops
         super().initialise()
@@ -298,6 +322,17 @@ class Navigate(MotionLeaf):
                 self.follower = None
                 run.engine.stop("smooth")
                 return
+        if (
+            self.stuck >= STUCK_ASIDE
+            and self.follower is None
+            and not self.aside
+            and run.obs is not None
+            and any(r < PRESSED_M for r in run.obs.ranges)  # -inf counts, NaN never
+            and self._step_aside("navigate: stuck; stepping aside")
+        ):
+            # e-stopped again and again where it started (someone pressed against the robot
+            # beside its way, which each new plan brushes): stepping away first, then plan
+            return
         nav_map = self.nav_map
         planner = self._planner()
         here = self._to_map(run.pose())
@@ -325,6 +360,8 @@ class Navigate(MotionLeaf):
         self.aside = False
         self.closing = False  # planned afresh (after a hold, too): not the last move any more
         self._share(None)
+        if path is not None:
+            self.goal = path[-1]
         if path is not None and self._wait_out_detour(planner, here, path):
             self.follower = None
             run.engine.stop("smooth")
@@ -357,6 +394,27 @@ class Navigate(MotionLeaf):
             self.no_path_since = None
             run.emit(f"navigate: {len(path) - 1} legs to {self._label()}")
         self._follow(path, planner)
+
+    def _step_aside(self, why: str) -> bool:
+        """Start a step aside (up to 0.3 m the clearest way, ``escape_path``) if there is
+        one; False when there is none."""
+        from waiterbt.nav.people import escape_path
+        from waiterbt.robot.corridor import Corridor
+
+        run = self.run
+        if self.corridor is None:
+            self.corridor = Corridor(run.robot)
+        ranges = run.obs.ranges if run.obs is not None else ()
+        here = self._to_map(run.pose())
+        path = escape_path(self.corridor, self.planner_touch(), ranges, here)
+        if path is None:
+            return False
+        self.planned_at = run.clock.now()
+        self.closing = False
+        self.aside = True
+        run.emit(why)
+        self._follow(path)
+        return True
 
     def _follow(self, path: list[tuple[float, float]], planner: PathPlanner | None = None) -> None:
         """Start following ``path`` (map frame) and share it with the guards."""
@@ -447,6 +505,10 @@ class Navigate(MotionLeaf):
             self.feedback_message = "stuck: e-stopped at every start"
             self.stuck, self.stuck_since = 0, None
             return Status.FAILURE
+        if self._no_progress(now):
+            run.emit(f"navigate: no progress for {PROGRESS_S:g} s")
+            self.feedback_message = "no progress towards the goal"
+            return Status.FAILURE
         since = self.no_path_since
         waiting = self.follower is None or self.aside
         if since is not None and waiting and now - since >= self.blocked_timeout_s - 1e-9:
@@ -479,6 +541,26 @@ class Navigate(MotionLeaf):
                 return Status.RUNNING
             return Status.SUCCESS if not self._close_by_ir() else Status.RUNNING
         return Status.RUNNING
+
+    def _no_progress(self, now: float) -> bool:
+        """The progress watch: has the length of the map's own path from the belief to the
+        goal of the latest plan not fallen ``PROGRESS_M`` below its least for
+        ``PROGRESS_S``? Measured every ``PROGRESS_EVERY_S``; the straight distance where the
+        map's planner finds no path from where the robot stands (inside the clearance)."""
+        if now - self.measured_at < PROGRESS_EVERY_S - 1e-9:
+            return False
+        self.measured_at = now
+        goal = self.goal
+        if goal is None:
+            return now - self.best_at >= PROGRESS_S - 1e-9
+        from waiterbt.nav.planner import path_length
+
+        here = self._to_map(self.run.pose())
+        path = self.planner_static().plan(here, goal)
+        left = path_length(path) if path is not None else math.dist(here, goal)
+        if left <= self.best_m - PROGRESS_M or left <= PROGRESS_M:
+            self.best_m, self.best_at = left, now
+        return now - self.best_at >= PROGRESS_S - 1e-9
 
     def _offer_way_round(self) -> None:
         """Held by a guard (someone stands in the way): plan round the people seen now -- the
@@ -668,7 +750,7 @@ class Navigate(MotionLeaf):
         if swept is None or run.obs is None or self.closing:
             return math.inf
         from waiterbt.nav.people import unexplained_mask
-        from waiterbt.nav.slowdown import speed_cap
+        from waiterbt.nav.slowdown import path_cap
 
         pose = run.pose()
         ranges = run.obs.ranges
@@ -683,15 +765,7 @@ class Navigate(MotionLeaf):
             return math.inf  # nobody the map does not know: the path keeps off the rest
         # only the people: what the map explains the planner keeps off the path already
         people = tuple(r if m else math.inf for r, m in zip(ranges, mask))
-        cap = math.inf
-        lag = run.robot.wheels.motor_lag_s
-        for rule in run.guard.clear_rules():
-            if rule.sensors != "corridor":
-                continue
-            free = rule.free_along(people, pose, swept)
-            if free == free:  # NaN (no data): the guard's to judge
-                cap = min(cap, speed_cap(free, rule.range_m, run.engine.limits, lag, run.dt_s))
-        return cap
+        return path_cap(run, swept, people)
 
     def _share(
         self,
