@@ -152,31 +152,39 @@ class _Events:
         pass
 
 
-def test_no_progress_towards_the_goal_fails_with_its_reason_instead_of_freezing():
-    # generated crowded lounge 81 (bench/navigate_rooms.py): e-stopped every 10-20 s between
-    # the same few spots among the guests, each hold shorter than blocked_timeout, so the
-    # route ran the whole 600 s and ended 'completed' 3.7 m from home (39 e-stops). Now the
-    # progress watch fails the leg when the way left has not shrunk by 0.5 m for 90 s
+def test_no_progress_towards_the_goal_fails_with_its_reason_instead_of_freezing(monkeypatch):
+    # generated crowded lounge 81 (bench/navigate_rooms.py) e-stopped every 10-20 s between the
+    # same few spots among the guests, each hold shorter than blocked_timeout, and ran the
+    # whole 600 s to end 'completed' 3.7 m from home (39 e-stops, at b4f06c7). With the
+    # localisation and the landing merged, two rooms 30 is such a trip: without the watch it
+    # is still going, no nearer home, when 300 s run out; with it the leg fails with the
+    # reason once the way left has not shrunk by 0.5 m for 90 s
     sys.path.insert(0, str(ROOT / "bench"))
     import navigate_rooms
 
     import waiterbt
+    import waiterbt.nodes.navigate as navigate
     from waiterbt.nodes.navigate import PROGRESS_S
 
-    events = _Events()
-    with tempfile.TemporaryDirectory() as tmp:
-        text, kind, _ = navigate_rooms.route(81, "crowded", Path(tmp))
-        summary = waiterbt.run_mission(
-            waiterbt.load_mission(text), seed=81, recorders=[events]
-        ).as_dict()
-    assert kind == "lounge"
+    def route_run(watch: float) -> tuple[dict, list[tuple[float, str]]]:
+        monkeypatch.setattr(navigate, "PROGRESS_S", watch)
+        events = _Events()
+        with tempfile.TemporaryDirectory() as tmp:
+            text, kind, _ = navigate_rooms.route(30, "crowded", Path(tmp))
+            assert kind == "two_rooms"
+            summary = waiterbt.run_mission(
+                waiterbt.load_mission(text), seed=30, duration=300.0, recorders=[events]
+            ).as_dict()
+        return summary, events.events
+
+    unwatched, _ = route_run(float("inf"))
+    assert unwatched["status"] == "completed"  # 300 s gone, the trip neither home nor failed
+    summary, events = route_run(PROGRESS_S)
     assert summary["status"] == "failure"
     assert summary["collisions"] == 0
-    reasons = [
-        (t, e) for t, e in events.events if e == f"navigate: no progress for {PROGRESS_S:g} s"
-    ]
+    reasons = [(t, e) for t, e in events if e == f"navigate: no progress for {PROGRESS_S:g} s"]
     assert len(reasons) == 1
-    assert summary["sim_time_s"] < 300.0
+    assert summary["sim_time_s"] < 150.0
 
 
 def test_stuck_against_someone_pressed_to_the_robot_steps_aside_rather_than_freezing():
