@@ -9,7 +9,8 @@ splits each delivered order's time, from its placing to its hand-over, into
 - ``trip``: from leaving the bar to the hand-over at its table;
 
 and, across all of them, how much of the robot's evening went to each node, how long it was
-held by the e-stop guard (``estop`` to ``resume``), and how often a leg failed:
+held by the e-stop guard (``estop`` to ``resume``, or to ``hold timeout``: the guard
+gave the hold up), and how often a leg failed:
 
     python bench/tables_breakdown.py missions/tables.yaml --seeds 0..19 [--world W] \\
         [--duration 600] [--keep DIR]
@@ -64,7 +65,8 @@ def held(evs: list[tuple[float, str]], end: float) -> list[tuple[float, float]]:
     for t, name in evs:
         if name == "estop" and since is None:
             since = t
-        elif name == "resume" and since is not None:
+        elif name in ("resume", "hold timeout") and since is not None:
+            # released, or given up after hold_timeout (the leg fails, navigate plans again)
             out.append((since, t))
             since = None
     if since is not None:
@@ -126,7 +128,19 @@ def analyse(summary: dict[str, Any], timeline: list[dict[str, Any]]) -> dict[str
             counts["people_wait"] += 1
         elif name.startswith("orders:"):
             counts["trips"] += 1
+    trips = []  # (tables, orders, s from leaving the bar to the end of deliver)
+    for name, a, b in sp:
+        if name != "Deliver":
+            continue
+        plan = next((n for t, n in evs if abs(t - a) < 0.2 and n.startswith("deliver: ")), "")
+        # the trip's orders: the last "orders: N for M tables" before it left the bar
+        taken = next((n for t, n in reversed(evs) if t <= a + 0.2 and n.startswith("orders:")), "")
+        tables = plan.count(" then ") + 1 if plan else 0
+        orders = int(taken.split()[1]) if taken else 0
+        trips.append((tables, orders, b - a))
     return {
+        "trips": trips,
+        "spans": sp,
         "parts": parts,
         "budget": budget,
         "held_frac": sum(b - a for a, b in holds) / end,
@@ -185,6 +199,21 @@ def main() -> None:
         + ", ".join(f"{k} {100 * v / len(results):.1f} %" for k, v in budget.items())
         + f"; held by the guard {100 * np.mean([r['held_frac'] for r in results]):.1f} %"
     )
+    trips = [t for r in results for t in r["trips"]]
+    by_n: dict[int, list[float]] = {}
+    for tables, _orders, secs in trips:
+        by_n.setdefault(tables, []).append(secs)
+    if trips:
+        print(
+            f"trips {len(trips)}: {np.mean([t[0] for t in trips]):.2f} tables and "
+            f"{np.mean([t[1] for t in trips]):.2f} orders a trip; deliver's time by tables: "
+            + ", ".join(
+                f"{n}: {len(v)} trips, mean {np.mean(v):.0f} s" for n, v in sorted(by_n.items())
+            )
+        )
+    backs = [b - a for r in results for n, a, b in r["spans"] if n == "Navigate"]
+    if backs:
+        print(f"drives back to the bar {len(backs)}: mean {np.mean(backs):.0f} s")
     counts = Counter()
     for r in results:
         counts.update(r["counts"])

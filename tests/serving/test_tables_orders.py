@@ -270,3 +270,51 @@ def test_the_ballroom_tables_robot_starts_at_its_station_by_the_bar(name):
     radius = load_robot(ROBOT).radius_m
     assert bar.contains(world.start, radius + BAR_REACH_M)  # load works where it stands
     assert not bar.contains(world.start, radius + 0.3)  # ... and it stands clear of the bar
+
+
+JOIN = """\
+mission: t
+duration: 240
+limits: {{speed: 0.3, accel: 0.3, jerk: 0.5}}
+robot: {robot}
+world: room.yaml
+tree:
+  sequence:
+    - navigate: {{to: bar}}
+    - next_orders: {{wait_for: 10 s}}
+    - load: {{seconds_per_glass: 2 s}}
+    - deliver: {{seconds_per_glass: 1 s}}
+    - navigate: {{to: bar}}
+    - next_orders: {{wait_for: 90 s{single}}}
+    - load: {{seconds_per_glass: 5 s}}
+    - deliver: {{seconds_per_glass: 1 s}}
+"""
+
+
+@pytest.mark.parametrize("single", [False, True])
+def test_an_order_placed_while_the_glasses_are_filled_joins_the_trip(run, tmp_path, single):
+    # the first trip empties the tray (6 glasses to t1); back at the bar the robot waits
+    # for t2's order (placed at 80 s) and loads its 2 glasses, 5 s each, until 90 s; t1's
+    # order of 84 s joins that trip (before: it waited for a trip the mission never made);
+    # with max_tables 1 (one table per trip) it does not: t1 is another table
+    world_file(
+        tmp_path,
+        "  - {at: 1 s, table: t1, drinks: 6}\n  - {at: 80 s, table: t2, drinks: 2}\n"
+        "  - {at: 84 s, table: t1, drinks: 1}",
+    )
+    path = tmp_path / "m.yaml"
+    path.write_text(JOIN.format(robot=ROBOT, single=", max_tables: 1" if single else ""))
+    ran = run(str(path), seed=1)
+    s = ran.summary
+    assert s["collisions"] == 0 and not s["spilled"]
+    every = [x for e in ran.trace["event"] if isinstance(e, str) for x in e.split(";")]
+    handed = [row[3] for row in s["order_log"]]
+    assert handed[0] is not None and handed[0] < 80  # the first trip was done before
+    if single:
+        assert not any("joined while loading" in e for e in every)
+        assert handed[1] is not None and handed[2] is None
+        return
+    assert "orders: 2 for 2 tables (1 joined while loading)" in every
+    assert sum(e.startswith("deliver: ") and " then " in e for e in every) == 1
+    assert handed[1] is not None and handed[2] is not None
+    assert s["drinks_delivered"] == 9 and s["tray_glasses"] == 0

@@ -7,7 +7,10 @@ blackboard keys of the run carry the service between the nodes:
 - ``orders``: the orders of the current trip (a tuple of
   :class:`~waiterbt.world.orders.Order`), written by ``next_orders``, read by ``load``;
   ``deliver`` removes each order it has handed over;
-- ``orders_done``: the ids of the orders handed over (a frozenset), written by ``deliver``.
+- ``orders_done``: the ids of the orders handed over (a frozenset), written by ``deliver``;
+- ``orders_max_tables``: the ``max_tables`` of the ``next_orders`` that took the trip's
+  orders, read by ``load`` (orders placed while the glasses are filled join the trip, from at
+  most that many tables).
 
 An order is *waiting* when it has been placed and is not done; an order whose hand-over
 failed (its table out of reach) is waiting again, and its glasses stay on the tray, so the
@@ -45,6 +48,7 @@ from waiterbt.world.orders import Order, OrderBook, table_names
 EXACT_STOPS = 4
 ORDERS_KEY = "orders"
 DONE_KEY = "orders_done"
+TABLES_KEY = "orders_max_tables"
 
 
 # --- the stop order -------------------------------------------------------------------------------
@@ -148,6 +152,15 @@ def travel_time_s(length_m: float, speed: float, accel: float, jerk: float) -> f
 
 
 # --- the nodes ----------------------------------------------------------------------------------
+def order_book(run: Any) -> OrderBook | None:
+    """The run's orders (the map's ``orders:`` drawn for its seed); None without any."""
+    nav_map = run.nav_map
+    if nav_map is None or not nav_map.world.orders:
+        return None
+    world = nav_map.world
+    return OrderBook(world.orders, table_names(world.solids()), run.seed)
+
+
 class NextOrders(Leaf):
     """Take the waiting orders that fit on the tray, oldest first, for the next trip.
 
@@ -180,15 +193,12 @@ class NextOrders(Leaf):
         super().setup(**kwargs)
         self.blackboard.register_key(ORDERS_KEY, access=Access.WRITE)
         self.blackboard.register_key(DONE_KEY, access=Access.READ)
+        self.blackboard.register_key(TABLES_KEY, access=Access.WRITE)
         self.book = None
 
     def _book(self) -> OrderBook | None:
         if self.book is None:
-            nav_map = self.run.nav_map
-            if nav_map is None or not nav_map.world.orders:
-                return None
-            world = nav_map.world
-            self.book = OrderBook(world.orders, table_names(world.solids()), self.run.seed)
+            self.book = order_book(self.run)
         return self.book
 
     def initialise(self) -> None:
@@ -205,6 +215,7 @@ class NextOrders(Leaf):
         chosen = take_orders(waiting, run.robot.tray.glasses, self.max_tables)
         if chosen:
             self.blackboard.set(ORDERS_KEY, tuple(chosen))
+            self.blackboard.set(TABLES_KEY, self.max_tables)
             run.emit(f"orders: {len(chosen)} for {len({o.table for o in chosen})} tables")
             return Status.SUCCESS
         if run.clock.now() - self.since < self.wait_for_s - 1e-9:
@@ -214,12 +225,18 @@ class NextOrders(Leaf):
         return Status.FAILURE
 
 
-def take_orders(waiting: Sequence[Order], glasses: int | None, max_tables: int) -> list[Order]:
+def take_orders(
+    waiting: Sequence[Order],
+    glasses: int | None,
+    max_tables: int,
+    taken: Sequence[Order] = (),
+) -> list[Order]:
     """The orders of the next trip: oldest first, each that fits in what is left of
-    ``glasses`` (None: no limit), from at most ``max_tables`` tables."""
-    left = math.inf if glasses is None else glasses
-    tables: set[str] = set()
-    out = []
+    ``glasses`` (None: no limit), from at most ``max_tables`` tables; after the orders
+    ``taken`` already (they count against the glasses and tables and are not returned)."""
+    left = math.inf if glasses is None else glasses - sum(o.drinks for o in taken)
+    tables: set[str] = {o.table for o in taken}
+    out: list[Order] = []
     for order in sorted(waiting, key=lambda o: o.at_s):
         if order.drinks > left:
             continue
@@ -234,11 +251,15 @@ def take_orders(waiting: Sequence[Order], glasses: int | None, max_tables: int) 
 class Load(Leaf):
     """At the bar, the bar staff fill the glasses the trip's orders need.
 
-    Reads: the mission clock, ``orders`` (the trip's) and the glasses on the tray. Commands:
-    a smooth stop. Waits ``seconds_per_glass`` for each glass missing (the drinks of the
-    orders less the glasses already on the tray), then emits ``load N``; the bar staff put
-    them on (in the simulator: when the robot's rim is within 0.5 m of the object named
-    ``bar``).
+    Reads: the mission clock, ``orders`` (the trip's), ``orders_done``, the run's orders and
+    the glasses on the tray. Commands: a smooth stop. Waits ``seconds_per_glass`` for each
+    glass missing (the drinks of the orders less the glasses already on the tray), then
+    emits ``load N``; the bar staff put them on (in the simulator: when the robot's rim is
+    within 0.5 m of the object named ``bar``). With ``take_new`` (the default), the orders
+    placed while the glasses are filled join the trip when they fit -- oldest first, in what
+    is left of the tray, from at most the ``max_tables`` of the ``next_orders`` that took the
+    trip (``orders_max_tables``) -- and their glasses are filled too: the robot is at the bar
+    anyway, and an order that joins is not left for the next trip, a round trip later.
 
     RUNNING while the glasses are filled; SUCCESS when the tray holds the trip's drinks
     (at once when it already does); FAILURE with no orders, no tray, or when the glasses are
@@ -247,29 +268,70 @@ class Load(Leaf):
 
     TYPE = "load"
     SUMMARY = "at the bar: wait while the glasses of the trip's orders are filled"
-    PARAMS = (Param("seconds_per_glass", "float", "s", 6.0, "time to fill one glass", min=0.0),)
+    PARAMS = (
+        Param("seconds_per_glass", "float", "s", 6.0, "time to fill one glass", min=0.0),
+        Param(
+            "take_new", "bool", None, True, "orders placed while filling join the trip if they fit"
+        ),
+    )
 
-    def __init__(self, name: str, seconds_per_glass: float):
+    def __init__(self, name: str, seconds_per_glass: float, take_new: bool):
         super().__init__(name)
         self.seconds_per_glass = seconds_per_glass
+        self.take_new = take_new
         self.need = 0
         self.missing = 0
         self.done_s = 0.0
         self.asked = False
+        self.book: OrderBook | None = None
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
-        self.blackboard.register_key(ORDERS_KEY, access=Access.READ)
+        self.blackboard.register_key(ORDERS_KEY, access=Access.WRITE)
+        self.blackboard.register_key(DONE_KEY, access=Access.READ)
+        self.blackboard.register_key(TABLES_KEY, access=Access.READ)
+        self.book = None
+
+    def _orders(self) -> tuple[Order, ...]:
+        bb = self.blackboard
+        return tuple(bb.get(ORDERS_KEY)) if bb.exists(ORDERS_KEY) else ()
 
     def initialise(self) -> None:
         run = self.run
         run.engine.stop("smooth")
-        orders = self.blackboard.get(ORDERS_KEY) if self.blackboard.exists(ORDERS_KEY) else ()
-        self.need = sum(o.drinks for o in orders)
+        self.need = sum(o.drinks for o in self._orders())
         have = glasses_on_tray(run) or 0
         self.missing = max(self.need - have, 0)
         self.done_s = run.clock.now() + self.missing * self.seconds_per_glass
         self.asked = False
+
+    def _join(self) -> int:
+        """Let the orders placed since the trip was taken join it, if they fit: the glasses
+        added (0: none joined)."""
+        run = self.run
+        if self.book is None:
+            self.book = order_book(run)
+        if self.book is None:
+            return 0
+        bb = self.blackboard
+        trip = self._orders()
+        done = bb.get(DONE_KEY) if bb.exists(DONE_KEY) else frozenset()
+        ids = {o.id for o in trip}
+        waiting = [
+            o for o in self.book.placed(run.clock.now()) if o.id not in done and o.id not in ids
+        ]
+        max_tables = bb.get(TABLES_KEY) if bb.exists(TABLES_KEY) else 24
+        new = take_orders(waiting, run.robot.tray.glasses, max_tables, trip)
+        if not new:
+            return 0
+        trip += tuple(new)
+        bb.set(ORDERS_KEY, trip)
+        added = sum(o.drinks for o in new)
+        run.emit(
+            f"orders: {len(trip)} for {len({o.table for o in trip})} tables "
+            f"({len(new)} joined while loading)"
+        )
+        return added
 
     def update(self) -> Status:
         run = self.run
@@ -281,6 +343,12 @@ class Load(Leaf):
         if self.asked:
             return Status.FAILURE
         if run.clock.now() >= self.done_s - 1e-9:
+            added = self._join() if self.take_new else 0
+            if added:  # fill their glasses too, then look again
+                self.need += added
+                self.missing = max(self.need - have, 0)
+                self.done_s = run.clock.now() + added * self.seconds_per_glass
+                return Status.RUNNING
             run.emit(LoadRequest(self.missing))
             self.asked = True
         return Status.RUNNING
