@@ -6,7 +6,9 @@
 
 With two folders (multi-stop and one table per trip on the same world), only the seeds both
 have are counted, and the ratio of their orders delivered per hour is printed with the 95 %
-percentile bootstrap of ``bench/tables_ratio.py`` (each folder's runs resampled on their own).
+percentile bootstrap of ``bench/tables_ratio.py`` (each folder's runs resampled on their own),
+with the bootstrap that resamples the seeds as pairs (the same seed is the same orders and
+guests for both), and the ratio's ceiling: every order placed delivered by multi-stop.
 """
 
 from __future__ import annotations
@@ -87,6 +89,13 @@ def main(folders: list[str]) -> None:
         lo, hi = np.percentile(ratios, [2.5, 97.5])
         ratio = (a.sum() / ha.sum()) / (b.sum() / hb.sum())
         print(f"ratio of orders delivered per hour {ratio:.2f} (95 % bootstrap {lo:.2f}-{hi:.2f})")
+        # the same seeds are the same orders and guests: resampled together, as pairs
+        paired = (a[ia].sum(1) / ha[ia].sum(1)) / (b[ia].sum(1) / hb[ia].sum(1))
+        plo, phi = np.percentile(paired, [2.5, 97.5])
+        print(f"  paired by seed: 95 % bootstrap {plo:.2f}-{phi:.2f}")
+        # what one table per trip leaves for multi-stop to win: every order placed, delivered
+        placed = sum(r[s]["orders"] for s in seeds for r in runs[1:])
+        print(f"  at most {placed / b.sum():.2f} x (multi-stop delivering every order placed)")
 
 
 if __name__ == "__main__":
