@@ -20,13 +20,33 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any, Protocol
 
 from waiterbt.motion.limits import Limits, stopping_distance
 
 if TYPE_CHECKING:
-    from waiterbt.nodes.run_context import MissionContext as RunContext
     from waiterbt.robot.corridor import SweptPath
+    from waiterbt.robot.profile import RobotProfile
+
+
+class RunContext(Protocol):
+    """What :func:`path_cap` reads of the run a leaf is ticked in (the nodes' mission
+    context, ``waiterbt/nodes/run_context.py``, which this layer does not import)."""
+
+    @property
+    def robot(self) -> RobotProfile: ...
+
+    @property
+    def guard(self) -> Any: ...  # the corridor guards' view: clear_rules()
+
+    @property
+    def engine(self) -> Any: ...  # the motion engine: its limits
+
+    @property
+    def dt_s(self) -> float: ...
+
+    def pose(self) -> tuple[float, float]: ...
+
 
 #: the cap stops the robot this far outside the guard's range (m): the IR's noise, a tick's
 #: travel and a guest's small step
