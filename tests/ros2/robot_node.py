@@ -30,6 +30,7 @@ the start frame, the touches, the last command and when the odometry was silence
 from __future__ import annotations
 
 import argparse
+import itertools
 import json
 import math
 import os
@@ -50,6 +51,7 @@ class RobotNode:
     """The ROS side: subscriptions, publishers, clocks."""
 
     def __init__(self, args: argparse.Namespace):
+        self.writes = itertools.count()  # the state file's writes (write_state)
         import rclpy
         from geometry_msgs.msg import Twist, TwistStamped
         from nav_msgs.msg import Odometry
@@ -236,7 +238,11 @@ class RobotNode:
             "last_odom_wall": self.last_odom_wall,
             "first_zero_after_silence": self.first_zero_after_silence,
         }
-        tmp = self.args.state + ".tmp"
+        # a file of its own for each write: silence() writes from the SIGUSR1 handler, which can
+        # interrupt a write in progress -- with one shared temporary file the interrupted write
+        # went on into the file the handler had just renamed into place, leaving the handler's
+        # state with the tail of the longer one after it (a reader's JSONDecodeError)
+        tmp = f"{self.args.state}.{next(self.writes)}.tmp"  # next(): one call, not split
         Path(tmp).write_text(json.dumps(state))
         os.replace(tmp, self.args.state)
 
