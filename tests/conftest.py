@@ -2,12 +2,14 @@
 
 from __future__ import annotations
 
+import contextlib
 import fcntl
 import json
 import os
 import shutil
 import signal
 import subprocess
+import time
 from collections.abc import Sequence
 from pathlib import Path
 
@@ -32,14 +34,64 @@ def pytest_configure(config: pytest.Config) -> None:
     config.addinivalue_line("markers", "xdist_group(name): run these tests on one worker")
 
 
+#: The tests that wait on the wall clock (real ROS graphs and rosbridge servers paced in real
+#: time, ~20 % of a core each, about 500 s of the suite): each list runs on a worker of its
+#: own (an ``xdist_group``), beside the CPU-bound tests, which never take more than the
+#: machine's cores at once (:func:`pytest_runtest_protocol`). Whole modules, so that their
+#: module fixtures stay on one worker; two lists of about 250 s each (CI durations).
+WALL = {
+    "wall-a": (
+        "tests/ros/test_ros_missions.py",
+        "tests/ros/test_ros_real_server.py",
+        "tests/ros/test_ros_probe.py",
+        "tests/ros/test_ros_profile.py",
+        "tests/ros/test_ros_ranges.py",
+    ),
+    "wall-b": (
+        "tests/ros/test_ros_faults.py",
+        "tests/ros2/test_ros2_missions.py",
+        "tests/ros2/test_ros2_tree_log.py",
+        "tests/ros2/test_ros2_probe.py",
+        "tests/ros2/test_ros2_driver.py",
+        "tests/ros2/test_ros2_domains.py",
+        "tests/ros2/test_ros2_robot_process.py",
+    ),
+}
+WALL_GROUP = {path: group for group, paths in WALL.items() for path in paths}
+assert all((ROOT / path).exists() for path in WALL_GROUP), "WALL names a file that is not there"
+
+
+def _cores() -> int:
+    return len(os.sched_getaffinity(0))
+
+
+def pytest_xdist_auto_num_workers(config: pytest.Config) -> int | None:
+    """``-n auto`` (README.md's test command): a worker per core for the CPU-bound tests and
+    one per :data:`WALL` list. ``PYTEST_XDIST_AUTO_NUM_WORKERS`` still overrides it."""
+    if os.environ.get("PYTEST_XDIST_AUTO_NUM_WORKERS"):
+        return None
+    return _cores() + len(WALL)
+
+
+def _path(item: pytest.Item) -> str:
+    """The test's file from the repository's root (absolute for a suite elsewhere)."""
+    path = item.path.resolve()
+    return path.relative_to(ROOT).as_posix() if path.is_relative_to(ROOT) else path.as_posix()
+
+
 def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
     """Under pytest-xdist's ``--dist loadgroup`` (README.md's test command), a module whose
     tests share a module-scoped fixture (the README's commands run once, a recording made
     once) runs on one worker, so that the fixture is built once, not once per worker; every
     other test goes to whichever worker is free. A module whose module fixtures are cheap and
     whose tests are long (the fuzz tests) says ``XDIST_SPREAD = True``: its tests may go to
-    different workers, each building the fixtures for itself."""
+    different workers, each building the fixtures for itself. The :data:`WALL` modules go to
+    their list's group."""
     for item in items:
+        wall = WALL_GROUP.get(_path(item))
+        if wall is not None:
+            item.add_marker(pytest.mark.xdist_group(wall))
+            continue
         if getattr(item.module, "XDIST_SPREAD", False):
             continue
         info = getattr(item, "_fixtureinfo", None)
@@ -67,15 +119,45 @@ assert all((ROOT / path).exists() for path in ALONE), "ALONE names a test file t
 @pytest.hookimpl(wrapper=True)
 def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
     """Under pytest-xdist, each test holds a lock file of the run shared, one of
-    :data:`ALONE` exclusively (its set-up, fixtures of its module included, and teardown)."""
+    :data:`ALONE` exclusively (its set-up, fixtures of its module included, and teardown);
+    a test that is neither in :data:`ALONE` nor :data:`WALL` also holds one of as many CPU
+    slots as the machine has cores. An :data:`ALONE` test waiting for its turn holds a
+    turnstile that keeps new tests from starting (a lock file gives a waiting exclusive
+    holder no precedence over new shared ones)."""
     worker = os.environ.get("PYTEST_XDIST_WORKER")
     if worker is None:
         return (yield)
     shared = Path(item.config._tmp_path_factory.getbasetemp()).parent  # type: ignore[attr-defined]
-    alone = item.path.relative_to(ROOT).as_posix().startswith(ALONE)
-    with (shared / "alone.lock").open("a") as lock:
-        fcntl.flock(lock, fcntl.LOCK_EX if alone else fcntl.LOCK_SH)
-        return (yield)
+    path = _path(item)
+    alone = path.startswith(ALONE)
+    with (shared / "alone.lock").open("a") as lock, (shared / "turnstile.lock").open("a") as gate:
+        fcntl.flock(gate, fcntl.LOCK_EX)
+        if alone:
+            fcntl.flock(lock, fcntl.LOCK_EX)
+            fcntl.flock(gate, fcntl.LOCK_UN)
+            return (yield)
+        fcntl.flock(gate, fcntl.LOCK_UN)
+        fcntl.flock(lock, fcntl.LOCK_SH)
+        if path in WALL_GROUP:
+            return (yield)
+        with _cpu_slot(shared):
+            return (yield)
+
+
+@contextlib.contextmanager
+def _cpu_slot(shared: Path):
+    """One of :func:`_cores` slot lock files, held while the body runs."""
+    slots = [shared / f"cpu{i}.lock" for i in range(_cores())]
+    while True:
+        for slot in slots:
+            with slot.open("a") as held:
+                try:
+                    fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                except BlockingIOError:
+                    continue
+                yield
+                return
+        time.sleep(0.01)
 
 
 def npm_install(folder: Path, packages: Sequence[str], ready: Path, timeout_s: float) -> str | None:
