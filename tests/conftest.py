@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import contextlib
 import fcntl
 import json
 import os
@@ -103,7 +102,8 @@ def pytest_collection_modifyitems(items: list[pytest.Item]) -> None:
 #: tests whose timing a busy second pytest-xdist worker upsets (an emulated servo on a pty
 #: answering from a thread within the SDK's 34 ms packet timeout; the ROS 2 fault runs, whose
 #: test robot must publish every IR range within the driver's 0.5 s staleness limit -- beside
-#: a busy worker one of 20 runs saw a 0.54 s gap): while one of them runs, no other test does.
+#: a busy worker one of 20 runs saw a 0.54 s gap): while one of them runs, no other CPU-bound
+#: test does (the :data:`WALL` tests, mostly waiting, may).
 #: The simulator's driver tests (``test_sim.py``, ``test_simulated.py``) keep no wall-clock
 #: deadline and run beside the others.
 ALONE = (
@@ -118,45 +118,44 @@ assert all((ROOT / path).exists() for path in ALONE), "ALONE names a test file t
 
 @pytest.hookimpl(wrapper=True)
 def pytest_runtest_protocol(item: pytest.Item, nextitem: pytest.Item | None):
-    """Under pytest-xdist, each test holds a lock file of the run shared, one of
-    :data:`ALONE` exclusively (its set-up, fixtures of its module included, and teardown);
-    a test that is neither in :data:`ALONE` nor :data:`WALL` also holds one of as many CPU
-    slots as the machine has cores. An :data:`ALONE` test waiting for its turn holds a
-    turnstile that keeps new tests from starting (a lock file gives a waiting exclusive
-    holder no precedence over new shared ones)."""
+    """Under pytest-xdist, a CPU-bound test (neither in :data:`ALONE` nor :data:`WALL`) holds
+    one of as many slot lock files as the machine has cores, an :data:`ALONE` test all of
+    them (its set-up, fixtures of its module included, and teardown); a :data:`WALL` test
+    none. Slots are taken through a turnstile, held by an :data:`ALONE` test until it has
+    every slot, so that new CPU-bound tests cannot keep it waiting (a lock file gives no
+    precedence to a waiting holder)."""
     worker = os.environ.get("PYTEST_XDIST_WORKER")
     if worker is None:
         return (yield)
-    shared = Path(item.config._tmp_path_factory.getbasetemp()).parent  # type: ignore[attr-defined]
     path = _path(item)
-    alone = path.startswith(ALONE)
-    with (shared / "alone.lock").open("a") as lock, (shared / "turnstile.lock").open("a") as gate:
-        fcntl.flock(gate, fcntl.LOCK_EX)
-        if alone:
-            fcntl.flock(lock, fcntl.LOCK_EX)
-            fcntl.flock(gate, fcntl.LOCK_UN)
-            return (yield)
-        fcntl.flock(gate, fcntl.LOCK_UN)
-        fcntl.flock(lock, fcntl.LOCK_SH)
-        if path in WALL_GROUP:
-            return (yield)
-        with _cpu_slot(shared):
-            return (yield)
+    if path in WALL_GROUP:
+        return (yield)
+    shared = Path(item.config._tmp_path_factory.getbasetemp()).parent  # type: ignore[attr-defined]
+    slots = [(shared / f"cpu{i}.lock").open("a") for i in range(_cores())]
+    try:
+        with (shared / "turnstile.lock").open("a") as gate:
+            fcntl.flock(gate, fcntl.LOCK_EX)
+            if path.startswith(ALONE):
+                for slot in slots:
+                    fcntl.flock(slot, fcntl.LOCK_EX)
+            else:
+                fcntl.flock(gate, fcntl.LOCK_UN)
+                _take_one(slots)
+        return (yield)
+    finally:
+        for slot in slots:
+            slot.close()  # closing the file releases its lock
 
 
-@contextlib.contextmanager
-def _cpu_slot(shared: Path):
-    """One of :func:`_cores` slot lock files, held while the body runs."""
-    slots = [shared / f"cpu{i}.lock" for i in range(_cores())]
+def _take_one(slots: list) -> None:
+    """Lock whichever of ``slots`` is free first."""
     while True:
         for slot in slots:
-            with slot.open("a") as held:
-                try:
-                    fcntl.flock(held, fcntl.LOCK_EX | fcntl.LOCK_NB)
-                except BlockingIOError:
-                    continue
-                yield
+            try:
+                fcntl.flock(slot, fcntl.LOCK_EX | fcntl.LOCK_NB)
                 return
+            except BlockingIOError:
+                continue
         time.sleep(0.01)
 
 
