@@ -188,3 +188,26 @@ def test_the_drivers_marks_are_not_readings(tmp_path):
     marked[all_idx[:3]] = (-math.inf, math.inf, math.nan)
     _, _, idx = loc.rows(here, marked)
     assert set(idx.tolist()) == set(all_idx[3:].tolist())
+
+
+def test_a_drive_nobody_watched_is_not_carried_by_the_learned_scale(tmp_path):
+    # evening.yaml, ballroom_random, seed 144: navigate's localiser had learned the odometry's
+    # scale error as 7 % near the bar; seek_guest then drove 5.65 m (net) in 204 s without it,
+    # the next navigate carried the offset on by A over that drive in one update, the
+    # correction jumped 0.44 m, and the robot, believing itself 0.45 m from the bar, drove
+    # into its corner (collided at 483.6 s). Now an update that long after the last one
+    # carries nothing over the gap: the belief stays where the odometry and the walls put it
+    loc = _localiser(tmp_path, CORRIDOR.replace("width: 6", "width: 9"))
+    loc.state[2:] = (0.07, -0.04, -0.03, 0.02)  # a scale learned wrong (the truth: none)
+    loc.cov[:2, :2] = np.eye(2) * 0.01**2
+    rng = np.random.default_rng(1)
+    for k, x in enumerate((2.0, 2.0, 2.01)):  # watched: at rest near the start
+        loc.update(0.05 * k, (x - 0.6, 0.0), tuple(loc.predicted(x, 0.6) + rng.normal(0, 0.01, 8)))
+    before = loc.to_map((2.01 - 0.6, 0.0))
+    assert math.dist(before, (2.01, 0.6)) < 0.01
+    # 200 s later, 4 m on (another node drove), true odometry (no drift)
+    for k in range(3):
+        frame = tuple(loc.predicted(6.0 + 0.01 * k, 0.6) + rng.normal(0, 0.01, 8))
+        loc.update(200.0 + 0.05 * k, (6.0 + 0.01 * k - 0.6, 0.0), frame)
+    belief = loc.to_map((6.02 - 0.6, 0.0))
+    assert math.dist(belief, (6.02, 0.6)) < 0.03  # carried by A it was 0.28 m off

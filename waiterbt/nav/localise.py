@@ -81,6 +81,12 @@ SMOOTH_SLOPE = 0.3
 MAX_SLOPE = 2.5
 #: the correction the paths use follows the estimate at most this fast (m/s)
 APPLY_MPS = 0.05
+#: an update this long (s) after the last one follows a drive nobody watched (another node
+#: drove: ``seek_guest``, ``dock``): the offset is not carried on by ``A`` over it (the
+#: odometry's net displacement says nothing of the path driven, and ``A`` learned near a few
+#: walls is least sure over metres), its uncertainty grows instead
+#: (``docs/navigation.md#localisation-against-the-map``)
+GAP_S = 1.0
 
 
 class MapLocaliser:
@@ -182,7 +188,19 @@ class MapLocaliser:
             return
         with np.errstate(invalid="ignore"):
             fresh = ~((r == prev) | (np.isnan(r) & np.isnan(prev)))
-        if fresh.any():
+        if fresh.any() and t - last_t > GAP_S:
+            # a drive nobody watched: no carry by A; the offset is as unsure as the drive
+            # could have made it (A's prior and the slip over at least the net distance)
+            last = self._last_pose
+            d = math.hypot(pose[0] - last[0], pose[1] - last[1])
+            self._last_pose = pose
+            grow = (SCALE_SIGMA * d) ** 2 + SLIP_M_PER_SQRT_M**2 * d
+            self.cov[:2, :2] += np.eye(2) * grow
+            self.cov[:2, 2:] = 0.0
+            self.cov[2:, :2] = 0.0
+            if self.cov[0, 0] + self.cov[1, 1] > 0.0:
+                self._fold(self.to_map(pose, applied=False), np.where(fresh, r, np.nan))
+        elif fresh.any():
             last = self._last_pose
             dx, dy = pose[0] - last[0], pose[1] - last[1]
             self._last_pose = pose
