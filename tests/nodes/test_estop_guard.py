@@ -131,3 +131,36 @@ def test_keep_out_must_be_boxes(tmp_path, capsys):
     assert main(["validate", str(bad)]) == 2
     err = capsys.readouterr().err
     assert f"{bad}:4:32: error: 'keep_out[0]' must be a box" in err
+
+
+def test_a_person_straight_ahead_in_a_turns_blend_stops_the_robot():
+    """tables.yaml at 40 orders an hour, seed 5 (at 99a24d6, 455.85 s): the robot drove west
+    along the bar at 0.29 m/s, the path turning south-west 7 cm ahead, the follower's velocity
+    still 22 degrees off the next leg (a turn's blend); a guest stood straight ahead of the
+    motion, sensor 0 reading 0.19 m -- beside the polyline, so the guard judged only the
+    stopping distance straight ahead, e-stopped at 0.09 m and the robot touched the guest.
+    Now a person (an echo the leaf's map does not explain) straight along the motion within
+    the range stops it; a table the path turns round (the map explains it) does not."""
+    from waiterbt.motion.limits import stopping_distance
+    from waiterbt.robot.corridor import ClearRule, SweptPath
+    from waiterbt.robot.profile import DEFAULT
+
+    rule = ClearRule(DEFAULT, 0.3)
+    ranges = [0.193, 0.296, 0.318, 0.822, math.inf, 0.579, math.inf, math.inf]
+    ahead = [(0.0, 0.0), (-0.074, -0.008), (-0.305, -0.163), (-0.46, -0.395), (-0.514, -0.668)]
+    a = math.radians(-168.0)
+    vx, vy = 0.293 * math.cos(a), 0.293 * math.sin(a)
+    stop_m = stopping_distance(0.293, 1.0, 5.0, DEFAULT.wheels.motor_lag_s) + 0.03
+
+    def person(i):
+        return lambda r, pose: [k == i for k in range(8)]
+
+    seen = SweptPath(tuple(ahead), people=person(0))
+    why = rule.blocked(ranges, (0.0, 0.0), vx, vy, seen, stop_m)
+    assert why is not None and why.clearance_m < 0.2 and "someone ahead" in str(why)
+    # the same echo explained by the map (a table the path turns round): not judged so
+    table = SweptPath(tuple(ahead), people=lambda r, pose: [False] * 8)
+    assert rule.blocked(ranges, (0.0, 0.0), vx, vy, table, stop_m) is None
+    # nor a person beyond the path's end, where the robot stops
+    short = SweptPath(((0.0, 0.0), (-0.05, -0.005)), people=person(0))
+    assert rule.blocked(ranges, (0.0, 0.0), vx, vy, short, stop_m) is None

@@ -101,3 +101,37 @@ def path_cap(run: RunContext, swept: SweptPath, ranges: Sequence[float]) -> floa
         if free == free:  # NaN (no data): the guard's to judge
             cap = min(cap, speed_cap(free, rule.range_m, run.engine.limits, lag, run.dt_s))
     return cap
+
+
+#: how far along the present velocity :func:`ray_cap` looks (m): the IR's range
+RAY_M = 1.2
+
+
+def ray_cap(
+    run: RunContext, swept: SweptPath, ranges: Sequence[float], velocity: tuple[float, float]
+) -> float:
+    """The speed cap (m/s) from the free distance straight along ``velocity`` over
+    ``ranges`` (the people), up to ``RAY_M`` or the shared path's end (where the robot
+    stops): in a turn's blend the robot sweeps that way before the path's, and a corridor
+    guard judges it over its range for people (``waiterbt/robot/corridor.py``); ``inf``
+    at rest or when nobody is on it."""
+    vx, vy = velocity
+    speed = math.hypot(vx, vy)
+    if speed == 0.0:
+        return math.inf
+    pose = run.pose()
+    path = swept.ahead(pose)
+    left = sum(math.hypot(bx - ax, by - ay) for (ax, ay), (bx, by) in zip(path, path[1:]))
+    reach = min(RAY_M, left)
+    if reach <= 0.0:
+        return math.inf
+    ray = [(0.0, 0.0), (vx / speed * reach, vy / speed * reach)]
+    cap = math.inf
+    lag = run.robot.wheels.motor_lag_s
+    for rule in run.guard.clear_rules():
+        if rule.sensors != "corridor":
+            continue
+        free, _ = rule.corridor.along_path(ranges, ray, rule.margin_m)
+        if free == free and free < reach:
+            cap = min(cap, speed_cap(free, rule.range_m, run.engine.limits, lag, run.dt_s))
+    return cap

@@ -207,6 +207,8 @@ class Navigate(MotionLeaf):
         #: stopped short of something on the path by the speed cap, since (mission s)
         self.capped_since: float | None = None
         self._bearings: np.ndarray | None = None  # the IR's bearings (rad)
+        #: the last people mask worked out: (ranges, pose, mask)
+        self._mask: tuple[Any, tuple[float, float], Any] | None = None
         #: the progress watch: the goal (map frame) of the latest plan, the least remaining
         #: length measured towards it (m), when it last fell by ``PROGRESS_M``, and when it
         #: was last measured (mission s)
@@ -749,23 +751,42 @@ class Navigate(MotionLeaf):
         swept = self.shared
         if swept is None or run.obs is None or self.closing:
             return math.inf
-        from waiterbt.nav.people import unexplained_mask
-        from waiterbt.nav.slowdown import path_cap
+        from waiterbt.nav.slowdown import path_cap, ray_cap
 
         pose = run.pose()
         ranges = run.obs.ranges
-        if self._bearings is None:
-            self._bearings = np.radians(np.asarray(run.robot.ir.bearings_deg, dtype=float))
-        here = self._to_map(pose)
-        self.planner_static()  # the map's outlines
-        mask = unexplained_mask(
-            self.outlines, here, ranges, self._bearings, run.robot.radius_m, EXPLAINED_M
-        )
-        if not mask.any():
+        mask = self._people(ranges, pose)
+        if not any(mask):
             return math.inf  # nobody the map does not know: the path keeps off the rest
         # only the people: what the map explains the planner keeps off the path already
         people = tuple(r if m else math.inf for r, m in zip(ranges, mask))
-        return path_cap(run, swept, people)
+        cap = path_cap(run, swept, people)
+        # ... and straight along the motion, which a turn's blend sweeps (as the guard judges)
+        return min(cap, ray_cap(run, swept, people, run.motion.velocity))
+
+    def _people(self, ranges: Any, pose: tuple[float, float]) -> Any:
+        """Which readings of ``ranges`` (taken at the odometry ``pose``) the map does not
+        explain: people (``waiterbt/nav/people.py``); the guards ask it through the shared
+        path, so it is worked out once a tick."""
+        last = self._mask
+        if last is not None and last[0] is ranges and last[1] == pose:
+            return last[2]
+        from waiterbt.nav.people import unexplained_mask
+
+        run = self.run
+        if self._bearings is None:
+            self._bearings = np.radians(np.asarray(run.robot.ir.bearings_deg, dtype=float))
+        self.planner_static()  # the map's outlines
+        mask = unexplained_mask(
+            self.outlines,
+            self._to_map(pose),
+            ranges,
+            self._bearings,
+            run.robot.radius_m,
+            EXPLAINED_M,
+        )
+        self._mask = (ranges, pose, mask)
+        return mask
 
     def _share(
         self,
@@ -796,7 +817,9 @@ class Navigate(MotionLeaf):
                     self._to_odom((float(px), float(py))) for px, py in coords
                 )
             outline = self.place_outline
-        self.shared = SweptPath(tuple(odom), place, outline, expected_m if outline else 0.0)
+        self.shared = SweptPath(
+            tuple(odom), place, outline, expected_m if outline else 0.0, people=self._people
+        )
         grant.share(self.shared)
 
     def terminate(self, new_status: Status) -> None:

@@ -26,8 +26,8 @@ it expects to see, leaves that place's own echoes out (``docs/navigation.md``).
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
-from dataclasses import dataclass
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 from waiterbt.robot.perception import combine_ranges, sensors_near
@@ -191,12 +191,20 @@ class SweptPath:
         outline: that place's outline (odometry frame, a closed polyline): its echoes are
             expected -- the leaf measures its stop by them -- and not judged.
         explained_m: how far from ``outline`` an echo still counts as the place's (m).
+        people: which of the IR's readings (``ranges``, from the odometry pose) are echoes
+            the map does not explain -- people -- or None when the leaf does not say. The
+            guard then also judges the straight way along the present velocity over its
+            whole range for those (the robot sweeps it in a turn's blend whatever the plan:
+            ``docs/navigation.md#the-guard-and-the-planner-share-the-path``).
     """
 
     points: tuple[Vec, ...]
     place: str = ""
     outline: tuple[Vec, ...] = ()
     explained_m: float = 0.0
+    people: Callable[[Sequence[float], Vec], Sequence[bool]] | None = field(
+        default=None, compare=False
+    )
 
     def ahead(self, pose: Vec) -> list[Vec]:
         """The rest of the path from ``pose``, relative to it: the robot's centre, then the
@@ -403,10 +411,46 @@ class ClearRule:
             near, sensor = corridor.along_path(ranges, ray, margin, outline, explained)
             if near < reach:
                 return Blocked(near, f"sensor {sensor}")
+            if swept.people is not None:
+                # a person straight ahead of the motion within the range: the robot sweeps
+                # that way in a turn's blend (the follower's velocity lags the polyline's
+                # corner), up to the path's end, where it stops
+                person = self._person_ahead(ranges, pose, vx, vy, swept, path, outline)
+                if person is not None:
+                    return person
         if self.zones and self._near_a_zone(pose) and speed > 0.0:
             limit, index = self._nearest_zone(pose, vx, vy)
             if limit < self.range_m:
                 return Blocked(limit, f"keep-out box {index}")
+        return None
+
+    def _person_ahead(
+        self,
+        ranges: Sequence[float],
+        pose: Vec,
+        vx: float,
+        vy: float,
+        swept: SweptPath,
+        path: Sequence[Vec],
+        outline: Sequence[Vec],
+    ) -> Blocked | None:
+        """A person (an echo ``swept.people`` marks) in the corridor along (vx, vy) nearer
+        than ``range`` and than the rest of the path (the robot stops at its end)."""
+        assert swept.people is not None
+        mask = swept.people(ranges, pose)
+        if not any(mask):
+            return None
+        reach = min(self.range_m, _length(path))
+        if reach <= 0.0:
+            return None
+        speed = math.hypot(vx, vy)
+        people = [r if m else math.inf for r, m in zip(ranges, mask)]
+        ray = [(0.0, 0.0), (vx / speed * reach, vy / speed * reach)]
+        near, sensor = self.corridor.along_path(
+            people, ray, self.margin_m, outline, swept.explained_m
+        )
+        if near < reach:
+            return Blocked(near, f"sensor {sensor}: someone ahead")
         return None
 
     def free_along(self, ranges: Sequence[float], pose: Vec, swept: SweptPath) -> float:
@@ -452,6 +496,11 @@ class ClearRule:
             if limit < best:
                 best, index = limit, i
         return best, index
+
+
+def _length(path: Sequence[Vec]) -> float:
+    """The length of a polyline (m)."""
+    return sum(math.hypot(bx - ax, by - ay) for (ax, ay), (bx, by) in zip(path, path[1:]))
 
 
 def _finite_or_inf(r: float) -> float:
