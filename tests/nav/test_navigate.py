@@ -387,3 +387,21 @@ def test_held_by_a_guest_in_the_way_navigate_offers_the_guard_a_way_round(run, t
     assert s["status"] == "success" and s["collisions"] == 0
     assert s["estops"] == 1 and s["sim_time_s"] < 40.0
     assert not any("blocked for" in e for e in events)
+
+
+def test_a_way_round_that_turns_at_a_guest_beside_the_robot_does_not_start_clear():
+    """Generated lounge 9 (bench/navigate_rooms.py, crowded): held by a guest at 67.5 deg
+    (sensor 2 at 0.2 m), navigate offered a way round that began with a 1 cm stub west and
+    then went north, past the guest; judged along the stub's direction it started clear,
+    while the guard, judging the path, never released it: `blocked for 20 s`. The start is
+    now judged as the guard judges the path, over its first 0.5 m."""
+    from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
+    from waiterbt.robot.corridor import Corridor
+    from waiterbt.robot.profile import DEFAULT
+
+    corridor = Corridor(DEFAULT)
+    ranges = [math.inf, math.inf, 0.2, 0.16, 1.05, math.inf, 0.99, math.inf]
+    way_round = [(-1.78, 2.01), (-1.79, 2.01), (-2.06, 4.15)]
+    assert not first_leg_clear(corridor, ranges, way_round, CLEAR_START_M)
+    # the straight way west is clear, and judged so
+    assert first_leg_clear(corridor, ranges, [(-1.78, 2.01), (-2.78, 2.01)], CLEAR_START_M)

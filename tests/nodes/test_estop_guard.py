@@ -150,17 +150,22 @@ def test_a_person_straight_ahead_in_a_turns_blend_stops_the_robot():
     ahead = [(0.0, 0.0), (-0.074, -0.008), (-0.305, -0.163), (-0.46, -0.395), (-0.514, -0.668)]
     a = math.radians(-168.0)
     vx, vy = 0.293 * math.cos(a), 0.293 * math.sin(a)
-    stop_m = stopping_distance(0.293, 1.0, 5.0, DEFAULT.wheels.motor_lag_s) + 0.03
+    lag = DEFAULT.wheels.motor_lag_s
+    stop_m = stopping_distance(0.293, 1.0, 5.0, lag) + 0.03  # at the emergency limits
+    blend_m = stopping_distance(0.293, 0.3, 0.5, lag)  # at the mission's (tables.yaml)
 
     def person(i):
         return lambda r, pose: [k == i for k in range(8)]
 
     seen = SweptPath(tuple(ahead), people=person(0))
-    why = rule.blocked(ranges, (0.0, 0.0), vx, vy, seen, stop_m)
+    why = rule.blocked(ranges, (0.0, 0.0), vx, vy, seen, stop_m, blend_m)
     assert why is not None and why.clearance_m < 0.2 and "someone ahead" in str(why)
     # the same echo explained by the map (a table the path turns round): not judged so
     table = SweptPath(tuple(ahead), people=lambda r, pose: [False] * 8)
-    assert rule.blocked(ranges, (0.0, 0.0), vx, vy, table, stop_m) is None
+    assert rule.blocked(ranges, (0.0, 0.0), vx, vy, table, stop_m, blend_m) is None
+    # at rest (no stopping distance, no blend) the straight way beyond the vertex is not
+    # judged: a start is not cut short by someone the path turns away from
+    assert rule.blocked(ranges, (0.0, 0.0), vx, vy, seen) is None
     # nor a person beyond the path's end, where the robot stops
     short = SweptPath(((0.0, 0.0), (-0.05, -0.005)), people=person(0))
-    assert rule.blocked(ranges, (0.0, 0.0), vx, vy, short, stop_m) is None
+    assert rule.blocked(ranges, (0.0, 0.0), vx, vy, short, stop_m, blend_m) is None

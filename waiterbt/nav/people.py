@@ -111,19 +111,39 @@ def guest_in_front(
 def first_leg_clear(
     corridor: Corridor, ranges: Sequence[float], path: Sequence[Vec], need_m: float
 ) -> bool:
-    """Is the corridor along the path's first leg free for ``need_m`` in the IR now?
+    """Is the corridor along the path free for its first ``need_m`` in the IR now?
 
     A path planned round the people seen can still start straight at someone the IR sees
     too close to place (a guest next to the robot): such a start would only trip the
-    e-stop guard. Unknown (NaN) counts as blocked.
+    e-stop guard. Judged as the guard judges a shared path (:meth:`Corridor.along_path`,
+    the disc swept along the polyline), not along the first leg's direction: a way round
+    that starts with a stub of a centimetre and then turns at a guest beside the robot was
+    offered as clear and held for good (generated lounge 9 of ``bench/navigate_rooms.py``,
+    `blocked for 20 s`). Unknown (NaN) counts as blocked.
     """
     if len(path) < 2:
         return True
-    ux, uy = path[1][0] - path[0][0], path[1][1] - path[0][1]
-    if math.hypot(ux, uy) < 1e-9:
+    x0, y0 = path[0]
+    rel = [(x - x0, y - y0) for x, y in path]
+    if all(math.hypot(x, y) < 1e-9 for x, y in rel[1:]):
         return True
-    free = corridor.clearance(ranges, ux, uy)
+    free, _ = corridor.along_path(ranges, _first(rel, need_m))
     return free >= need_m  # False for NaN too
+
+
+def _first(path: Sequence[Vec], length: float) -> list[Vec]:
+    """The polyline ``path`` cut at ``length`` along it (m)."""
+    out = [path[0]]
+    left = length
+    for (ax, ay), (bx, by) in zip(path, path[1:]):
+        n = math.hypot(bx - ax, by - ay)
+        if n >= left:
+            f = left / n if n > 0 else 0.0
+            out.append((ax + f * (bx - ax), ay + f * (by - ay)))
+            return out
+        out.append((bx, by))
+        left -= n
+    return out
 
 
 #: hemmed in with no way clear for CLEAR_START_M: a shuffle of at most SHUFFLE_M (m) towards

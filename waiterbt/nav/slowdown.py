@@ -111,10 +111,11 @@ def ray_cap(
     run: RunContext, swept: SweptPath, ranges: Sequence[float], velocity: tuple[float, float]
 ) -> float:
     """The speed cap (m/s) from the free distance straight along ``velocity`` over
-    ``ranges`` (the people), up to ``RAY_M`` or the shared path's end (where the robot
-    stops): in a turn's blend the robot sweeps that way before the path's, and a corridor
-    guard judges it over its range for people (``waiterbt/robot/corridor.py``); ``inf``
-    at rest or when nobody is on it."""
+    ``ranges`` (the people), up to ``RAY_M``, the shared path's end (where the robot
+    stops) and the next vertex plus the stopping distance at the mission's limits: in a
+    turn's blend the robot sweeps that way before the path's, and a corridor guard judges
+    it so for people (``waiterbt/robot/corridor.py``); ``inf`` at rest or when nobody is
+    on it."""
     vx, vy = velocity
     speed = math.hypot(vx, vy)
     if speed == 0.0:
@@ -122,12 +123,15 @@ def ray_cap(
     pose = run.pose()
     path = swept.ahead(pose)
     left = sum(math.hypot(bx - ax, by - ay) for (ax, ay), (bx, by) in zip(path, path[1:]))
-    reach = min(RAY_M, left)
+    vertex = math.hypot(*path[1]) if len(path) > 1 else 0.0
+    lim, lag = run.engine.limits, run.robot.wheels.motor_lag_s
+    # up to the next vertex and on by a blend's run (the mission's stopping distance), as
+    # the guard judges it: at rest nothing beyond the vertex, so a start is not cut short
+    reach = min(RAY_M, left, vertex + stopping_distance(speed, lim.accel, lim.jerk, lag))
     if reach <= 0.0:
         return math.inf
     ray = [(0.0, 0.0), (vx / speed * reach, vy / speed * reach)]
     cap = math.inf
-    lag = run.robot.wheels.motor_lag_s
     for rule in run.guard.clear_rules():
         if rule.sensors != "corridor":
             continue

@@ -210,7 +210,9 @@ class EstopGuard(Leaf):
         speed = math.hypot(*run.motion.velocity)
         lag = run.robot.wheels.motor_lag_s
         stop_m = stopping_distance(speed, e.accel, e.jerk, lag) + STOP_SPARE_M if speed else 0.0
-        return self.rule.blocked(obs.ranges, run.pose(), vx, vy, swept, stop_m)
+        m = run.engine.limits  # a turn's blend runs on about the mission's stopping distance
+        blend_m = stopping_distance(speed, m.accel, m.jerk, lag) if speed else 0.0
+        return self.rule.blocked(obs.ranges, run.pose(), vx, vy, swept, stop_m, blend_m)
 
     def blocked(self, vx: float, vy: float) -> bool:
         return self.why_blocked(vx, vy) is not None

@@ -186,7 +186,10 @@ class Navigate(MotionLeaf):
         self.turns: dict = {}  # corner speeds, kept between paths
         self.follower: PathFollower | None = None
         self.held_since: float | None = None
-        self.offered = False  # a way round the people has been offered in this hold
+        #: when a way round (or a step aside) was last offered in this hold (mission s)
+        self.offered_at = -math.inf
+        #: the offer was a step aside: taken when the guard releases the hold
+        self.offer_aside = False
         self.no_path_since: float | None = None  # waiting for a way on since (mission s)
         self.planned_at = 0.0
         self.closing = False  # the last, IR-measured short move (or stop) at a named place
@@ -314,6 +317,10 @@ class Navigate(MotionLeaf):
     def command(self) -> None:
         """Plan from the robot's belief and start following (again, after a hold)."""
         run = self.run
+        if self.offer_aside:  # released after a step aside was offered: take it first
+            self.offer_aside = False
+            if self._step_aside("navigate: held: stepping aside"):
+                return
         if self.stuck and self.follower is None and self.no_path_since is None:
             wait = min(STUCK_WAIT_S * 2 ** (self.stuck - 1), STUCK_WAIT_MAX_S)
             if run.clock.now() - self.started_at < wait - 1e-9:
@@ -459,12 +466,17 @@ class Navigate(MotionLeaf):
             now = run.clock.now()
             if self.held_since is None:
                 self.held_since = now
-                self.offered = False
+                self.offered_at = -math.inf
+                self.offer_aside = False
             if hold.state is HoldState.ABORTED:
                 return self._hold_ran_out(now - self.held_since)
             timeouts = [r.hold_timeout_s for r in run.guard.clear_rules() if r.hold_timeout_s]
-            if not timeouts and not self.offered and now - self.held_since >= HELD_REPLAN_S - 1e-9:
-                self.offered = True
+            if (
+                not timeouts
+                and now - self.held_since >= HELD_REPLAN_S - 1e-9
+                and now - self.offered_at >= HELD_REPLAN_S - 1e-9
+            ):
+                self.offered_at = now  # and again every HELD_REPLAN_S while the hold lasts
                 self._offer_way_round()
             if now - self.held_since >= self.blocked_timeout_s - 1e-9:
                 run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
@@ -571,9 +583,28 @@ class Navigate(MotionLeaf):
         to release (``waiterbt/bt/hold.py``), so a way round the person lets it resume, and
         the leaf, released, plans that way (trace: ``navigate: held: a way round``)."""
         path = self._way_round()
+        self.offer_aside = False
         if path is not None:
             self.run.emit(f"navigate: held: a way round to {self._label()}")
             self._share([self._to_odom(p) for p in path])
+            return
+        # no way round starts clear and someone is pressed against the robot (a planner
+        # round them finds no start): offer a step aside, the clearest way, which the robot
+        # takes once released (generated two rooms 26, held to `blocked for 20 s` before)
+        run = self.run
+        if run.obs is None or not any(r < PRESSED_M for r in run.obs.ranges):
+            return
+        from waiterbt.nav.people import escape_path
+        from waiterbt.robot.corridor import Corridor
+
+        if self.corridor is None:
+            self.corridor = Corridor(run.robot)
+        here = self._to_map(run.pose())
+        aside = escape_path(self.corridor, self.planner_touch(), run.obs.ranges, here)
+        if aside is not None:
+            run.emit("navigate: held: a step aside offered")
+            self.offer_aside = True
+            self._share([self._to_odom(p) for p in aside])
 
     def _way_round(self) -> list[tuple[float, float]] | None:
         """A path (map frame) round the people seen now that starts clear, or None (nobody

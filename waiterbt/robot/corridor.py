@@ -348,6 +348,7 @@ class ClearRule:
         vy: float,
         swept: SweptPath | None = None,
         stop_m: float = 0.0,
+        blend_m: float = 0.0,
     ) -> Blocked | None:
         """Why moving along (vx, vy) from ``pose`` is not allowed, or None when it is clear.
 
@@ -355,9 +356,12 @@ class ClearRule:
         distance is measured along that path (:meth:`Corridor.along_path`) instead of the
         straight ray along (vx, vy), and echoes of the place it closes on are left out; the
         straight ray along (vx, vy) still counts over ``stop_m`` (the stopping distance at
-        the current speed: what the robot sweeps whatever its plan)."""
+        the current speed: what the robot sweeps whatever its plan), and, for the people
+        the leaf marks (``SweptPath.people``), up to the next vertex plus ``blend_m`` (how
+        far a turn's blend runs on straight: the stopping distance at the mission's
+        limits), at most ``range`` and the path's length."""
         if swept is not None and self.sensors == "corridor":
-            return self._blocked_along(ranges, pose, vx, vy, swept, stop_m)
+            return self._blocked_along(ranges, pose, vx, vy, swept, stop_m, blend_m)
         if self.sensors == "heading":
             pair = self._pair(vx, vy)
             ahead = combine_ranges([ranges[i] for i in pair])
@@ -382,6 +386,7 @@ class ClearRule:
         vy: float,
         swept: SweptPath,
         stop_m: float,
+        blend_m: float = 0.0,
     ) -> Blocked | None:
         x, y = pose
         outline = [(ox - x, oy - y) for ox, oy in swept.outline]
@@ -415,7 +420,9 @@ class ClearRule:
                 # a person straight ahead of the motion within the range: the robot sweeps
                 # that way in a turn's blend (the follower's velocity lags the polyline's
                 # corner), up to the path's end, where it stops
-                person = self._person_ahead(ranges, pose, vx, vy, swept, path, outline)
+                person = self._person_ahead(
+                    ranges, pose, vx, vy, swept, path, outline, stop_m + blend_m
+                )
                 if person is not None:
                     return person
         if self.zones and self._near_a_zone(pose) and speed > 0.0:
@@ -433,14 +440,17 @@ class ClearRule:
         swept: SweptPath,
         path: Sequence[Vec],
         outline: Sequence[Vec],
+        run_on_m: float,
     ) -> Blocked | None:
         """A person (an echo ``swept.people`` marks) in the corridor along (vx, vy) nearer
-        than ``range`` and than the rest of the path (the robot stops at its end)."""
+        than ``range``, than the rest of the path (the robot stops at its end) and than the
+        next vertex plus ``run_on_m`` (the blend of the turn there)."""
         assert swept.people is not None
         mask = swept.people(ranges, pose)
         if not any(mask):
             return None
-        reach = min(self.range_m, _length(path))
+        vertex = math.hypot(*path[1]) if len(path) > 1 else 0.0
+        reach = min(self.range_m, _length(path), vertex + run_on_m)
         if reach <= 0.0:
             return None
         speed = math.hypot(vx, vy)
