@@ -122,15 +122,26 @@ def simulate_slosh(t: np.ndarray, ax: np.ndarray, ay: np.ndarray, glass: Glass) 
     if np.any(steps <= 0):
         raise ValueError("t must be strictly increasing")
     cache: dict[float, tuple[np.ndarray, np.ndarray, np.ndarray]] = {}
-    x = np.zeros((2, 2))  # rows: eta, eta'; columns: axes x, y
-    for k in range(1, n):
-        h = float(steps[k - 1])
+    maps = []
+    for h in steps.tolist():
         key = round(h, 12)
         if key not in cache:
             cache[key] = foh(a_mat, b_mat, h)
-        phi, g0, g1 = cache[key]
-        x = phi @ x + g0 @ acc[k - 1 : k] + g1 @ acc[k : k + 1]
-        eta[k] = x[0]
+        maps.append(cache[key])
+    if maps:
+        # the input terms G0 a[k-1] and G1 a[k] of every step at once: each is a column
+        # times a row, one product per entry (what ``@`` gives for one term), so only Phi x
+        # is left to the loop (docs/benchmarks.md, "Issue 27, third round")
+        g0 = np.array([m[1][:, 0] for m in maps])
+        g1 = np.array([m[2][:, 0] for m in maps])
+        u0 = g0[:, :, None] * acc[:-1, None, :]
+        u1 = g1[:, :, None] * acc[1:, None, :]
+        x = np.zeros((2, 2))  # rows: eta, eta'; columns: axes x, y
+        rows = []
+        for (phi, _, _), a, b in zip(maps, u0, u1):
+            x = phi @ x + a + b
+            rows.append(x[0])
+        eta[1:] = rows
     rise = eta - glass.static_gain * acc
     return np.hypot(rise[:, 0], rise[:, 1])
 
