@@ -114,6 +114,8 @@ class SimDriver(SimulatedDriver):
         self._closed = False
         self._noise = np.zeros((0, 8))
         self._lost = np.zeros((0, 8), dtype=bool)
+        self._noise_rows: list[list[float]] = []  # the same as lists, for measure()
+        self._lost_rows: list[list[bool]] = []
         self._draw = 0
         self._frame_s = self.ir.sensors / robot.ir.rate_hz
         self._frame = -1
@@ -185,13 +187,15 @@ class SimDriver(SimulatedDriver):
             shape = (_BLOCK, self.ir.sensors)
             self._noise = self._rng_noise.standard_normal(shape) * ir.noise_sigma_m
             self._lost = self._rng_drop.random(shape) < ir.dropout_prob
+            self._noise_rows = self._noise.tolist()
+            self._lost_rows = self._lost.tolist()
             self._draw = 0
         k = self._draw
         self._draw += 1
         x, y = self.base.position
         crowd = self.crowd
         true_m = self.ir.true_ranges(x, y, crowd.pos, crowd.radius)
-        return self.ir.measure(true_m, self._noise[k], self._lost[k])
+        return self.ir.measure(true_m, self._noise_rows[k], self._lost_rows[k])
 
     def command(self, vx: float, vy: float) -> None:
         """Command the body velocity (m/s) until the next command."""

@@ -15,6 +15,11 @@ import numpy as np
 from waiterbt.robot.profile import IRConfig
 from waiterbt.world.geometry import Scene
 
+# ufuncs' own reductions: what ndarray.min and einsum("cj,cj->c") give, less their Python
+# wrappers (a frame casts a few dozen small arrays: the calls, not the arithmetic, cost)
+_MIN = np.minimum.reduce
+_SUM = np.add.reduce
+
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return a[..., 0] * b[..., 1] - a[..., 1] * b[..., 0]
@@ -83,6 +88,11 @@ class IRArray:
         self.slack_m = 0.25
         self.reach_m = radius_m + ir.max_range_m + 0.01
         self._cull_at: tuple[float, float] | None = None
+        self._off_d_col = self.off_d[:, None]
+        self._off_off_col = self.off_off[:, None]
+        self._guest_key: np.ndarray | None = None  # the guests' radii the next two are of
+        self._guest_reach2 = np.zeros(0)
+        self._guest_r2 = np.zeros(0)
 
     def _cull(self, x: float, y: float) -> None:
         """Keep the static shapes within reach of (x, y) + slack and precompute their terms."""
@@ -107,6 +117,7 @@ class IRArray:
         dist = np.hypot(*(self._disc_c - c).T) - self._disc_r if len(self._disc_r) else []
         keep = np.asarray(dist) <= reach
         self._near_c, self._near_r = self._disc_c[keep], self._disc_r[keep]
+        self._near_r2 = self._near_r * self._near_r
 
     def true_ranges(self, x: float, y: float, guest_c: np.ndarray, guest_r: np.ndarray):
         """Exact range of each sensor in metres (inf when nothing is within reach)."""
@@ -116,43 +127,62 @@ class IRArray:
         c = np.array([x, y])
         best = None
         if self._nseg:
-            t = self._tt - (self._e_perp @ c) * self._inv
-            u = self._tu - (self.dirs_perp @ c)[:, None] * self._inv
+            inv = self._inv
+            t = self._tt - (self._e_perp @ c) * inv
+            u = self._tu - (self.dirs_perp @ c)[:, None] * inv
             hit = (t >= 0) & (u >= 0) & (u <= 1)
-            best = np.where(hit, t, np.inf).min(axis=1)
-        centres, radii = self._near_c, self._near_r
+            best = _MIN(t, axis=1, where=hit, initial=np.inf)  # = where(hit, t, inf).min(1)
+        centres, r2 = self._near_c, self._near_r2
         if len(guest_r):
+            if guest_r is not self._guest_key:  # the crowd's radii: the same array every frame
+                self._guest_key = guest_r
+                self._guest_reach2 = (self.reach_m + guest_r) ** 2
+                self._guest_r2 = guest_r * guest_r
             rel = guest_c - c
-            near = np.einsum("gj,gj->g", rel, rel) < (self.reach_m + guest_r) ** 2
-            if near.any():
+            near = np.flatnonzero(_SUM(rel * rel, axis=1) < self._guest_reach2)
+            if len(near):
                 centres = np.concatenate([centres, guest_c[near]])
-                radii = np.concatenate([radii, guest_r[near]])
-        if len(radii):
+                r2 = np.concatenate([r2, self._guest_r2[near]])
+        if len(r2):
             dz = c - centres  # (C, 2)
-            bq = (self.dirs @ dz.T) + self.off_d[:, None]
+            dzt = dz.T
+            bq = (self.dirs @ dzt) + self._off_d_col
             q = (
-                2.0 * (self.offsets @ dz.T)
-                + (np.einsum("cj,cj->c", dz, dz) - radii * radii)[None, :]
-                + self.off_off[:, None]
+                2.0 * (self.offsets @ dzt)
+                + (_SUM(dz * dz, axis=1) - r2)[None, :]
+                + self._off_off_col
             )
             disc = bq * bq - q
             t = -bq - np.sqrt(np.maximum(disc, 0.0))
-            circles = np.where((disc >= 0) & (t >= 0), t, np.inf).min(axis=1)
+            circles = _MIN(t, axis=1, where=(disc >= 0) & (t >= 0), initial=np.inf)
             best = circles if best is None else np.minimum(best, circles)
         if best is None:
             return np.full(self.sensors, np.inf)
-        return best.reshape(self.sensors, self.rays).min(axis=1)
+        return _MIN(best.reshape(self.sensors, self.rays), axis=1)
 
-    def measure(self, true_m: np.ndarray, noise: np.ndarray, lost: np.ndarray) -> tuple:
+    def measure(self, true_m, noise, lost) -> tuple:
         """Readings as the sensor reports them: true range + ``noise`` (m); beyond the
-        maximum range +inf, below the minimum -inf; NaN where ``lost``."""
+        maximum range +inf, below the minimum -inf; NaN where ``lost``.
+
+        Eight sensors: plain floats (arrays or lists in), the same sums as NumPy's."""
         ir = self.ir
-        seen = np.isfinite(true_m)
-        value = np.where(seen, true_m + noise, np.inf)
-        value = np.where(value > ir.max_range_m, np.inf, value)
-        value = np.where(value < ir.min_range_m, -np.inf, value)
-        value = np.where(lost, np.nan, value)
-        return tuple(value.tolist())
+        top, bottom = ir.max_range_m, ir.min_range_m
+        out = []
+        for t, n, gone in zip(_floats(true_m), _floats(noise), _floats(lost)):
+            if gone:
+                out.append(math.nan)
+                continue
+            v = t + n if math.isfinite(t) else math.inf
+            if v > top:
+                v = math.inf
+            elif v < bottom:
+                v = -math.inf
+            out.append(v)
+        return tuple(out)
+
+
+def _floats(values):
+    return values.tolist() if isinstance(values, np.ndarray) else values
 
 
 def sweep_disc(
