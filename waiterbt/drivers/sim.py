@@ -257,7 +257,7 @@ class SimDriver(SimulatedDriver):
                 hit = True
                 along = max(travel - _BACK_OFF_M, 0.0) / step
                 p1 = (p0[0] + along * (p1[0] - p0[0]), p0[1] + along * (p1[1] - p0[1]))
-                base.x[0] = p1
+                base.place(p1)
                 base.halt()
                 step = math.hypot(p1[0] - p0[0], p1[1] - p0[1])
         if hit and not self._touching:

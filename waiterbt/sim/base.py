@@ -43,6 +43,7 @@ class OmniBase:
         self._wheel_rows = [(float(a), float(b)) for a, b in self.inverse[:, :2]]
         self.x = np.zeros((4, 2))  # rows p, v, eta, eta'; columns: axes x, y
         self.x[0] = start
+        self._position = (float(self.x[0, 0]), float(self.x[0, 1]))
         self.u = np.zeros(2)  # saturated commanded body velocity, m/s
         self._command = (0.0, 0.0, 1.0, 1.0)  # the last command (m/s) and its signs
         self.rise_m = 0.0
@@ -73,8 +74,15 @@ class OmniBase:
 
     @property
     def position(self) -> tuple[float, float]:
+        """Row 0 of the state, kept as floats by :meth:`advance` and :meth:`place` (read a
+        few times a tick)."""
+        return self._position
+
+    def place(self, p: tuple[float, float]) -> None:
+        """Put the base at ``p`` (m): the simulator's stop at a contact."""
+        self.x[0] = p
         x, y = self.x[0].tolist()
-        return (x, y)
+        self._position = (x, y)
 
     @property
     def velocity(self) -> tuple[float, float]:
@@ -145,7 +153,9 @@ class OmniBase:
             self._u_term = stack_u[:, None] * self.u
         out = stack_x @ self.x + self._u_term
         self.x = out[:4]
+        x, y = out[0].tolist()
+        self._position = (x, y)
         rise = out[4:]
-        rise2 = np.einsum("kj,kj->k", rise, rise).tolist()
+        rise2 = np.add.reduce(rise * rise, axis=1).tolist()  # = einsum("kj,kj->k"): same sums
         self.rise_m = math.sqrt(rise2[-1])
         return math.sqrt(max(rise2))
