@@ -108,3 +108,18 @@ def test_halt_stops_dead():
         base.advance(0.05)
     base.halt()
     assert base.velocity == (0.0, 0.0)
+
+
+def test_place_moves_the_base_and_its_position_follows_every_step():
+    """position is kept as floats beside the state: place() (the simulator's stop at a
+    contact) and advance() must both move it, to the state's own row 0."""
+    glass = Glass.from_config(DEFAULT.glass)
+    base = OmniBase(WHEELS, WHEELS.motor_lag_s, glass, (1.0, 2.0))
+    assert base.position == (1.0, 2.0)
+    base.command(0.3, -0.2)
+    base.advance(0.05)
+    assert base.position == tuple(base.x[0].tolist()) != (1.0, 2.0)
+    base.place((0.5, 0.25))
+    assert base.position == (0.5, 0.25) == tuple(base.x[0].tolist())
+    base.advance(0.05)
+    assert base.position == tuple(base.x[0].tolist()) != (0.5, 0.25)
