@@ -46,6 +46,7 @@ def one(tree: Path, mission: str, seconds: float, seed: int) -> float:
     out = subprocess.run(
         [sys.executable, "-c", CHILD, str(tree / mission), str(seconds), str(seed)],
         env={"PYTHONPATH": str(tree), "PYTHONHASHSEED": "0", "PATH": "/usr/bin:/bin"},
+        cwd=tree,  # ``python -c`` imports from the working directory first: the tree's own
         capture_output=True,
         text=True,
         check=True,

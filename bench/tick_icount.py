@@ -46,7 +46,9 @@ def count(tree: Path, mission: str, seconds: float) -> int:
         "OPENBLAS_NUM_THREADS": "1",
     }
     args = [sys.executable, "-c", CHILD, str(tree / mission), str(seconds)]
-    subprocess.run(args, env=env, check=True, capture_output=True)
+    # run in the tree: ``python -c`` puts the working directory first on sys.path, so a run
+    # started in another checkout would import that checkout's waiterbt, not ``tree``'s
+    subprocess.run(args, env=env, check=True, capture_output=True, cwd=tree)
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "callgrind.out"
         subprocess.run(
@@ -54,6 +56,7 @@ def count(tree: Path, mission: str, seconds: float) -> int:
             env=env,
             check=True,
             capture_output=True,
+            cwd=tree,
         )
         match = re.search(r"^totals: (\d+)", out.read_text(), re.MULTILINE)
     if match is None:
