@@ -322,7 +322,9 @@ class _Loader:
         )
         if robot is not None and not unreadable:  # a bad file is reported already
             nav = map_world if map_path is not None else world
-            nav_world = static_map(nav) if nav is not None else None
+            # a generated room's places are drawn for each seed: checked where it is made
+            generated = nav is not None and nav.generator is not None
+            nav_world = static_map(nav) if nav is not None and not generated else None
             check_navigation(tree, map_path or world_path, nav_world, robot, self.diags)
         if robot is None or (world_path is not None and world is None):
             return None  # reported where the file was loaded
