@@ -169,6 +169,13 @@ class MotionGrant:
         channel._swept = swept
         channel._swept_by = self if swept is not None else None
 
+    def offer(self, swept: SweptPath | None) -> None:
+        """:meth:`share` ``swept``, or :meth:`withdraw` this leaf's path when it is None."""
+        if swept is None:
+            self.withdraw()
+        else:
+            self.share(swept)
+
     def withdraw(self) -> None:
         """Take back this leaf's shared path (the leaf ends): the guards judge the heading."""
         channel = self._channel

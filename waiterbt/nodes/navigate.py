@@ -19,6 +19,7 @@ from waiterbt.world.places import NavMap
 
 if TYPE_CHECKING:
     from waiterbt.nav.planner import PathPlanner
+    from waiterbt.robot.corridor import SweptPath
     from waiterbt.world.shapes import Shape
 
 #: ``side`` of a named place (``waiterbt/nav/goals.py``)
@@ -827,12 +828,17 @@ class Navigate(MotionLeaf):
     ) -> None:
         """Share the path followed now (odometry frame; None: none) with the guards."""
         grant = self._grant
-        self.shared = None
         if grant is None:
+            self.shared = None
             return
-        if odom is None:
-            grant.withdraw()
-            return
+        self.shared = self._swept(odom, closing, expected_m) if odom is not None else None
+        grant.offer(self.shared)
+
+    def _swept(
+        self, odom: list[tuple[float, float]], closing: bool, expected_m: float
+    ) -> SweptPath:
+        """The guards' view of ``odom``: closing on a named place, its outline and how far
+        from it an echo still counts as the place's."""
         from waiterbt.robot.corridor import SweptPath
 
         outline: tuple[tuple[float, float], ...] = ()
@@ -848,10 +854,9 @@ class Navigate(MotionLeaf):
                     self._to_odom((float(px), float(py))) for px, py in coords
                 )
             outline = self.place_outline
-        self.shared = SweptPath(
+        return SweptPath(
             tuple(odom), place, outline, expected_m if outline else 0.0, people=self._people
         )
-        grant.share(self.shared)
 
     def terminate(self, new_status: Status) -> None:
         if self._grant is not None:

@@ -194,17 +194,14 @@ class SeekGuest(MotionLeaf):
         """Share the roaming path followed now (odometry frame; None: none) with the guards
         (``waiterbt/bt/hold.py``): they judge the path the robot will sweep, as for
         ``navigate`` (``docs/navigation.md#the-guard-and-the-planner-share-the-path``)."""
-        grant = self._grant
-        self.shared = None
-        if grant is None:
-            return
-        if odom is None:
-            grant.withdraw()
-            return
         from waiterbt.robot.corridor import SweptPath
 
-        self.shared = SweptPath(tuple(odom), "", (), 0.0)
-        grant.share(self.shared)
+        grant = self._grant
+        if grant is None:
+            self.shared = None
+            return
+        self.shared = SweptPath(tuple(odom), "", (), 0.0) if odom is not None else None
+        grant.offer(self.shared)
 
     def _speed_cap(self) -> float:
         """The roaming path's speed cap (m/s) from the free distance along it to the people
