@@ -32,9 +32,14 @@ class EstopGuard(Leaf):
     seen only by a side sensor, stops the robot too. With ``sensors: heading`` only the two
     sensors nearest the heading count and ``range`` bounds their reading (the report's way).
     ``-inf`` (too close to measure) counts as 0 m; no data (NaN) from every sensor that faces
-    the motion counts as blocked. Commands, when triggered: a stop -- ``emergency`` (the
-    mission's emergency limits, jerk-limited) or ``hard`` (velocity to zero in one step, the
-    report's e-stop); counts one e-stop.
+    the motion counts as blocked. ``range`` holds at the mission's top speed and at rest (a
+    hold's release); below the top speed the guard judges by the emergency stop from the
+    present speed plus what ``range`` leaves beyond the top speed's stop (:meth:`range_at`),
+    so the robot stops as far short of what it sees at every speed -- a slow robot is not
+    e-stopped for what it can stop short of that far (``docs/navigation.md``).
+    Commands, when triggered: a stop -- ``emergency`` (the mission's emergency limits,
+    jerk-limited) or ``hard`` (velocity to zero in one step, the report's e-stop); counts one
+    e-stop.
 
     ``restart`` mode (the cocktail roam): FAILURE while the way is clear or the robot stands
     still, so the selector goes on to its next child; RUNNING from the trigger until the robot
@@ -204,15 +209,38 @@ class EstopGuard(Leaf):
         obs = run.obs
         assert obs is not None  # the runner reads the driver before every tick
         swept = run.guard.hold.swept
-        if swept is None:
-            return self.rule.blocked(obs.ranges, run.pose(), vx, vy)
-        e = run.engine.emergency_limits
         speed = math.hypot(*run.motion.velocity)
+        within = self.range_at(speed)
+        if swept is None:
+            return self.rule.blocked(obs.ranges, run.pose(), vx, vy, range_m=within)
+        e = run.engine.emergency_limits
         lag = run.robot.wheels.motor_lag_s
         stop_m = stopping_distance(speed, e.accel, e.jerk, lag) + STOP_SPARE_M if speed else 0.0
         m = run.engine.limits  # a turn's blend runs on about the mission's stopping distance
         blend_m = stopping_distance(speed, m.accel, m.jerk, lag) if speed else 0.0
-        return self.rule.blocked(obs.ranges, run.pose(), vx, vy, swept, stop_m, blend_m)
+        return self.rule.blocked(
+            obs.ranges, run.pose(), vx, vy, swept, stop_m, blend_m, range_m=within
+        )
+
+    def range_at(self, speed: float) -> float:
+        """The range (m) the guard judges by at ``speed`` (m/s): ``range`` at rest (a hold's
+        release) and at the mission's top speed; below it, the emergency stop from
+        ``speed`` (the motors' lag included) plus the 3 cm spare plus ``keep`` -- what
+        ``range`` leaves beyond the stop from the top speed -- so at every speed the robot
+        stops at least ``keep`` short of what it sees on its way
+        (``docs/navigation.md#the-guards-blind-spots``)."""
+        run = self.run
+        if speed <= 0.0:
+            return self.range_m
+        e = run.engine.emergency_limits
+        lag = run.robot.wheels.motor_lag_s
+        top = run.engine.limits.speed
+        keep = self.range_m - stopping_distance(top, e.accel, e.jerk, lag) - STOP_SPARE_M
+        if keep <= 0.0 or speed >= top:
+            return self.range_m
+        return min(
+            self.range_m, stopping_distance(speed, e.accel, e.jerk, lag) + STOP_SPARE_M + keep
+        )
 
     def blocked(self, vx: float, vy: float) -> bool:
         return self.why_blocked(vx, vy) is not None
@@ -224,7 +252,8 @@ class EstopGuard(Leaf):
         # (docs/motion.md#glass-aware-emergency-stops)
         speed = math.hypot(*run.motion.velocity)
         lag = run.robot.wheels.motor_lag_s
-        run.engine.stop_within_m = max(0.0, self.range_m - speed * lag - STOP_SPARE_M)
+        within = self.range_at(speed)
+        run.engine.stop_within_m = max(0.0, within - speed * lag - STOP_SPARE_M)
         run.engine.stop(self.stop_kind)
         run.counters.estops += 1
         run.emit("estop")

@@ -349,8 +349,11 @@ class ClearRule:
         swept: SweptPath | None = None,
         stop_m: float = 0.0,
         blend_m: float = 0.0,
+        range_m: float | None = None,
     ) -> Blocked | None:
         """Why moving along (vx, vy) from ``pose`` is not allowed, or None when it is clear.
+        ``range_m`` stands for the rule's ``range`` in this judgement (the guard's range
+        at the present speed, ``waiterbt/nodes/estop_guard.py``); None: ``range``.
 
         With ``swept`` (the path a leaf follows, ``sensors="corridor"`` only) the free
         distance is measured along that path (:meth:`Corridor.along_path`) instead of the
@@ -360,8 +363,9 @@ class ClearRule:
         the leaf marks (``SweptPath.people``), up to the next vertex plus ``blend_m`` (how
         far a turn's blend runs on straight: the stopping distance at the mission's
         limits), at most ``range`` and the path's length."""
+        within = self.range_m if range_m is None else range_m
         if swept is not None and self.sensors == "corridor":
-            return self._blocked_along(ranges, pose, vx, vy, swept, stop_m, blend_m)
+            return self._blocked_along(ranges, pose, vx, vy, swept, stop_m, blend_m, within)
         if self.sensors == "heading":
             pair = self._pair(vx, vy)
             ahead = combine_ranges([ranges[i] for i in pair])
@@ -370,11 +374,11 @@ class ClearRule:
             ahead, sensor = self.corridor.nearest(ranges, vx, vy, self.margin_m)
         if math.isnan(ahead):
             return Blocked(math.nan, "no IR data")
-        if ahead < self.range_m:
+        if ahead < within:
             return Blocked(ahead, f"sensor {sensor}")
         if self.zones and self._near_a_zone(pose):
             limit, index = self._nearest_zone(pose, vx, vy)
-            if limit < self.range_m:
+            if limit < within:
                 return Blocked(limit, f"keep-out box {index}")
         return None
 
@@ -387,7 +391,9 @@ class ClearRule:
         swept: SweptPath,
         stop_m: float,
         blend_m: float = 0.0,
+        within: float | None = None,
     ) -> Blocked | None:
+        within = self.range_m if within is None else within
         x, y = pose
         outline = [(ox - x, oy - y) for ox, oy in swept.outline]
         explained = swept.explained_m
@@ -397,7 +403,7 @@ class ClearRule:
         self.path_free = (ranges, swept, pose, ahead)
         if math.isnan(ahead):
             return Blocked(math.nan, "no IR data")
-        if ahead < self.range_m:
+        if ahead < within:
             return Blocked(ahead, f"sensor {sensor} on the path")
         speed = math.hypot(vx, vy)
         if speed > 0.0 and stop_m > 0.0:
@@ -411,7 +417,7 @@ class ClearRule:
                 n = math.hypot(px, py)
                 arriving = len(path) == 2 and n <= stop_m
                 if n > 1e-9 and not arriving and (px * vx + py * vy) / (n * speed) < AGREE_COS:
-                    reach = max(stop_m, self.range_m)
+                    reach = max(stop_m, within)
             ray = [(0.0, 0.0), (vx / speed * reach, vy / speed * reach)]
             near, sensor = corridor.along_path(ranges, ray, margin, outline, explained)
             if near < reach:
@@ -421,13 +427,13 @@ class ClearRule:
                 # that way in a turn's blend (the follower's velocity lags the polyline's
                 # corner), up to the path's end, where it stops
                 person = self._person_ahead(
-                    ranges, pose, vx, vy, swept, path, outline, stop_m + blend_m
+                    ranges, pose, vx, vy, swept, path, outline, stop_m + blend_m, within
                 )
                 if person is not None:
                     return person
         if self.zones and self._near_a_zone(pose) and speed > 0.0:
             limit, index = self._nearest_zone(pose, vx, vy)
-            if limit < self.range_m:
+            if limit < within:
                 return Blocked(limit, f"keep-out box {index}")
         return None
 
@@ -441,16 +447,17 @@ class ClearRule:
         path: Sequence[Vec],
         outline: Sequence[Vec],
         run_on_m: float,
+        within: float,
     ) -> Blocked | None:
         """A person (an echo ``swept.people`` marks) in the corridor along (vx, vy) nearer
-        than ``range``, than the rest of the path (the robot stops at its end) and than the
-        next vertex plus ``run_on_m`` (the blend of the turn there)."""
+        than ``within`` (the range), than the rest of the path (the robot stops at its end)
+        and than the next vertex plus ``run_on_m`` (the blend of the turn there)."""
         assert swept.people is not None
         mask = swept.people(ranges, pose)
         if not any(mask):
             return None
         vertex = math.hypot(*path[1]) if len(path) > 1 else 0.0
-        reach = min(self.range_m, _length(path), vertex + run_on_m)
+        reach = min(within, _length(path), vertex + run_on_m)
         if reach <= 0.0:
             return None
         speed = math.hypot(vx, vy)
