@@ -207,17 +207,19 @@ def test_the_nearest_spots_tried_are_spread_along_the_place():
 
 @pytest.mark.parametrize("short_m", [0.0, 0.1])
 def test_at_the_bar_between_two_guests_navigate_arrives_by_the_ir(run, tmp_path, short_m):
-    # the robot starts `gap` off the bar (or 10 cm farther) with a guest 10 cm from it on
+    # the robot starts `gap` off the bar (or 10 cm farther) with a guest 5 cm from it on
     # either side and the wall behind: no spot at the bar is free of the people seen, and no
     # path starts clear, but the IR says the robot is at the bar -- so it is there (after
-    # closing the 10 cm straight at the bar), not blocked
+    # closing the 10 cm straight at the bar), not blocked. (With guests 10 cm off, the plan
+    # that passes people 0.1 m off, docs/navigation.md#close-past-people, finds a spot 1 cm
+    # away and goes there in 1 s: at the bar too, but not the case this test is about)
     y = 0.9 - short_m
     world = tmp_path / "bar.yaml"
     world.write_text(
         f"room: {{width: 4, height: 1.9}}\nrobot: {{start: [2, {y:g}]}}\n"
         "objects:\n  - box: {name: bar, at: [2, 1.75], size: [4, 0.3]}\n"
-        f"guests:\n  - stand: {{at: [1.4, {y:g}], radius: 0.25}}\n"
-        f"  - stand: {{at: [2.6, {y:g}], radius: 0.25}}\n"
+        f"guests:\n  - stand: {{at: [1.45, {y:g}], radius: 0.25}}\n"
+        f"  - stand: {{at: [2.55, {y:g}], radius: 0.25}}\n"
     )
     ran = run(mission(tmp_path, "navigate: {to: bar, blocked_timeout: 10 s}", world, 60))
     s = ran.summary
@@ -405,3 +407,39 @@ def test_a_way_round_that_turns_at_a_guest_beside_the_robot_does_not_start_clear
     assert not first_leg_clear(corridor, ranges, way_round, CLEAR_START_M)
     # the straight way west is clear, and judged so
     assert first_leg_clear(corridor, ranges, [(-1.78, 2.01), (-2.78, 2.01)], CLEAR_START_M)
+
+
+def test_a_guest_by_the_wall_of_a_narrow_room_is_passed_closer(run, tmp_path):
+    # a guest stands by the wall of a 1.45 m room, across the straight way: the gap beside
+    # them (0.85 m) takes the robot's 0.5 m only at less than the full clearance. Planned round
+    # as a 0.3 m disc at the echo, kept 0.15 m off, no path passes: before, navigate stepped
+    # back and forth ("no free path now") until the run ended `completed` at 60 s, 1.2 m from
+    # the start. Now a second plan models the guest by their body, 0.1 m off, and passes
+    world = tmp_path / "narrow.yaml"
+    world.write_text(
+        "room: {width: 6, height: 1.45}\nrobot: {start: [0.7, 0.75]}\n"
+        "guests:\n  - stand: {at: [3, 0.35], radius: 0.25}\n"
+    )
+    ran = run(mission(tmp_path, "navigate: {to: [5.3, 0.75]}", world, duration=60), seed=0)
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 0
+    x, y = s["true_final_pose"]
+    assert math.hypot(x - 4.6, y) < 0.05  # at the goal (the start frame)
+
+
+def test_held_by_a_guest_off_the_way_in_a_narrow_room_the_way_round_passes_closer(run, tmp_path):
+    # a guest steps in 0.3 m off the straight way of a 1.8 m room, 3 s after the start: the
+    # resume-mode guard stops the robot. The gap beside the guest (0.8 m) is too narrow for
+    # the 0.3 m disc at the echo kept 0.15 m off: before, no way round was ever offered and
+    # navigate failed `blocked for 20 s` (23.1 s). Now the way round passes them 0.1 m off
+    world = tmp_path / "held_narrow.yaml"
+    world.write_text(
+        "room: {width: 6, height: 1.8}\nrobot: {start: [0.7, 0.9]}\n"
+        "guests:\n  - stand: {at: [2.0, 1.2], radius: 0.25, arrive: 3 s}\n"
+    )
+    ran = run(mission(tmp_path, "navigate: {to: [5.3, 0.9]}", world, duration=60), seed=0)
+    s = ran.summary
+    events = [e for row in ran.trace["event"] for e in row.split(";") if e]
+    assert "navigate: held: a way round to (5.3 0.9)" in events
+    assert not any("blocked for" in e for e in events)
+    assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 1

@@ -158,9 +158,10 @@ def test_no_progress_towards_the_goal_fails_with_its_reason_instead_of_freezing(
     # whole 600 s to end 'completed' 3.7 m from home (39 e-stops, at b4f06c7). With the
     # localisation and the landing merged, two rooms 30 was such a trip; with the ways round
     # looked for again while held (docs/navigation.md) it fails `blocked for 20 s` on its own,
-    # and restaurant 8 is one: without the watch it is still going, no nearer home, when
-    # 400 s run out; with it the leg fails with the reason once the way left has not shrunk
-    # by 0.5 m for 90 s
+    # and restaurant 8 was one; with the plan that passes people closer
+    # (docs/navigation.md#close-past-people) restaurant 8 gets home, and restaurant 36 is
+    # one: without the watch it is still going, no nearer home, when 400 s run out; with it
+    # the leg fails with the reason once the way left has not shrunk by 0.5 m for 90 s
     sys.path.insert(0, str(ROOT / "bench"))
     import navigate_rooms
 
@@ -172,10 +173,10 @@ def test_no_progress_towards_the_goal_fails_with_its_reason_instead_of_freezing(
         monkeypatch.setattr(navigate, "PROGRESS_S", watch)
         events = _Events()
         with tempfile.TemporaryDirectory() as tmp:
-            text, kind, _ = navigate_rooms.route(8, "crowded", Path(tmp))
+            text, kind, _ = navigate_rooms.route(36, "crowded", Path(tmp))
             assert kind == "restaurant"
             summary = waiterbt.run_mission(
-                waiterbt.load_mission(text), seed=8, duration=400.0, recorders=[events]
+                waiterbt.load_mission(text), seed=36, duration=400.0, recorders=[events]
             ).as_dict()
         return summary, events.events
 

@@ -84,6 +84,15 @@ ARRIVED_BELIEF_M = 0.15
 #: navigate fails (``navigate: no progress for 90 s``) -- whatever it was doing (held,
 #: stepping aside, a way round that meets the next guest), so no run freezes to the end
 PROGRESS_M = 0.5
+#: where the planner round the people seen (0.3 m discs at their echoes, kept off by the full
+#: clearance) finds no path, a second plan models each person by their body -- a disc of
+#: ``PERSON_BODY_RADIUS_M`` (the largest guest) centred ``PERSON_BODY_M`` beyond the echo,
+#: along the sensor's ray (the echo is the near side of them) -- kept ``PEOPLE_CLEARANCE_M``
+#: off the robot's rim: more than the guard's margin, so the guard does not stop for them,
+#: and less than the map's clearance (m; docs/navigation.md#close-past-people)
+PERSON_BODY_M = 0.25
+PERSON_BODY_RADIUS_M = 0.28
+PEOPLE_CLEARANCE_M = 0.1
 PROGRESS_S = 90.0
 PROGRESS_EVERY_S = 1.0
 
@@ -269,23 +278,43 @@ class Navigate(MotionLeaf):
 
     def _planner(self) -> PathPlanner:
         """The map's planner; one that also keeps off the people seen now, if any."""
+        return self._planners()[0]
+
+    def _planners(self) -> list[PathPlanner]:
+        """The planners to try, in turn: the map's own when nobody the map does not know is
+        seen; else one round the people seen (0.3 m discs at their echoes, the full
+        clearance), then one that passes them closer (their bodies, ``PEOPLE_CLEARANCE_M``
+        off; ``docs/navigation.md#close-past-people``)."""
         from waiterbt.nav.people import PERSON_RADIUS_M, unexplained_echoes
         from waiterbt.nav.planner import SHORTCUT_M, PathPlanner
 
         static = self.planner_static()
         run = self.run
         if run.obs is None:
-            return static
+            return [static]
         here = self._to_map(run.pose())
         bearings = np.radians(np.asarray(run.robot.ir.bearings_deg, dtype=float))
         people = unexplained_echoes(
             self.outlines, here, run.obs.ranges, bearings, run.robot.radius_m, EXPLAINED_M
         )
         if not people:
-            return static
+            return [static]
         # someone the map does not know is near: plan round them this time
+        world, inflate = self.nav_map.world, static.inflate_m
         extra = [(p, PERSON_RADIUS_M) for p in people]
-        return PathPlanner(self.nav_map.world, static.inflate_m, extra, SHORTCUT_M)
+        bodies = []
+        for x, y in people:
+            d = math.hypot(x - here[0], y - here[1])
+            ux, uy = ((x - here[0]) / d, (y - here[1]) / d) if d > 1e-9 else (0.0, 0.0)
+            centre = (x + PERSON_BODY_M * ux, y + PERSON_BODY_M * uy)
+            # the planner grows every disc by its inflation (the map's clearance): take that
+            # back so the body is kept PEOPLE_CLEARANCE_M off
+            grow = PERSON_BODY_RADIUS_M + PEOPLE_CLEARANCE_M - (inflate - run.robot.radius_m)
+            bodies.append((centre, max(grow, 0.0)))
+        return [
+            PathPlanner(world, inflate, extra, SHORTCUT_M),
+            PathPlanner(world, inflate, bodies, SHORTCUT_M),
+        ]
 
     def initialise(self) -> None:
         self.held_since = None
@@ -343,29 +372,13 @@ class Navigate(MotionLeaf):
             # e-stopped again and again where it started (someone pressed against the robot
             # beside its way, which each new plan brushes): stepping away first, then plan
             return
-        nav_map = self.nav_map
-        planner = self._planner()
         here = self._to_map(run.pose())
-        from waiterbt.nav.goals import goal_candidates
-        from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
         from waiterbt.robot.corridor import Corridor
 
         if self.corridor is None:
             self.corridor = Corridor(run.robot)
         ranges = run.obs.ranges if run.obs is not None else ()
-        path = None
-        goals = goal_candidates(nav_map, planner, self.to, self.side, here, self.gap_m, run.robot)
-        wide = self.planner_wide() if planner is self.planner_static() else None
-        for goal in goals[:TRIES]:
-            path = None
-            if wide is not None and wide.is_free(goal):
-                path = wide.plan(here, goal)  # wider of the map where the room allows
-            if path is None:
-                path = planner.plan(here, goal)
-            if path is not None and not first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
-                path = None  # it would start straight at someone the IR sees close by
-            if path is not None:
-                break
+        path, planner = self._plan(here, ranges)
         self.planned_at = run.clock.now()
         self.aside = False
         self.closing = False  # planned afresh (after a hold, too): not the last move any more
@@ -404,6 +417,37 @@ class Navigate(MotionLeaf):
             self.no_path_since = None
             run.emit(f"navigate: {len(path) - 1} legs to {self._label()}")
         self._follow(path, planner)
+
+    def _plan(
+        self,
+        here: tuple[float, float],
+        ranges: Any,
+        planners: list[PathPlanner] | None = None,
+    ) -> tuple[list[tuple[float, float]] | None, PathPlanner]:
+        """The first path (map frame) to one of the place's goals, up to ``TRIES``, that
+        starts clear in the IR, by the first of :meth:`_planners` that has one (the map's
+        own tried wider first, ``WIDE_SPARE_M``); and the planner it came from (the first
+        one when none has a path)."""
+        from waiterbt.nav.goals import goal_candidates
+        from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
+
+        run = self.run
+        planners = planners or self._planners()
+        for planner in planners:
+            goals = goal_candidates(
+                self.nav_map, planner, self.to, self.side, here, self.gap_m, run.robot
+            )
+            wide = self.planner_wide() if planner is self.planner_static() else None
+            for goal in goals[:TRIES]:
+                path = None
+                if wide is not None and wide.is_free(goal):
+                    path = wide.plan(here, goal)  # wider of the map where the room allows
+                if path is None:
+                    path = planner.plan(here, goal)
+                if path is not None and first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
+                    return path, planner
+                # else it would start straight at someone the IR sees close by
+        return None, planners[0]
 
     def _step_aside(self, why: str) -> bool:
         """Start a step aside (up to 0.3 m the clearest way, ``escape_path``) if there is
@@ -610,8 +654,6 @@ class Navigate(MotionLeaf):
     def _way_round(self) -> list[tuple[float, float]] | None:
         """A path (map frame) round the people seen now that starts clear, or None (nobody
         the map does not know is seen, or no such path)."""
-        from waiterbt.nav.goals import goal_candidates
-        from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
         from waiterbt.robot.corridor import Corridor
 
         run = self.run
@@ -619,19 +661,11 @@ class Navigate(MotionLeaf):
             return None
         if self.corridor is None:
             self.corridor = Corridor(run.robot)
-        planner = self._planner()
-        if planner is self.planner_static():
+        planners = self._planners()
+        if planners[0] is self.planner_static():
             return None  # nobody the map does not know: nothing to plan round
-        nav_map = self.nav_map
-        here = self._to_map(run.pose())
-        goals = goal_candidates(nav_map, planner, self.to, self.side, here, self.gap_m, run.robot)
-        for goal in goals[:TRIES]:
-            path = planner.plan(here, goal)
-            if path is not None and first_leg_clear(
-                self.corridor, run.obs.ranges, path, CLEAR_START_M
-            ):
-                return path
-        return None
+        path, _ = self._plan(self._to_map(run.pose()), run.obs.ranges, planners)
+        return path
 
     def _wait_out_detour(
         self, planner: PathPlanner, here: tuple[float, float], path: list[tuple[float, float]]
