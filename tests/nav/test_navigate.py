@@ -443,3 +443,23 @@ def test_held_by_a_guest_off_the_way_in_a_narrow_room_the_way_round_passes_close
     assert "navigate: held: a way round to (5.3 0.9)" in events
     assert not any("blocked for" in e for e in events)
     assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 1
+
+
+def test_held_next_to_a_guest_with_no_way_round_steps_aside_then_goes_round(run, tmp_path):
+    # a guest (0.28 m) steps in 0.35 m off the straight way of a 1.6 m room, 3 s after the
+    # start, and the guard holds the robot beside them: every way round from where it stands
+    # starts through the guest, none starts clear, and nobody is pressed against the robot.
+    # Before, the hold lasted until `blocked for 20 s` (FAILURE at 23.1 s). Now, held 6 s with
+    # no way round, navigate offers a step aside; the guard releases it, the robot steps
+    # back and plans from there, round the guest
+    world = tmp_path / "held_aside.yaml"
+    world.write_text(
+        "room: {width: 6, height: 1.6}\nrobot: {start: [0.7, 0.8]}\n"
+        "guests:\n  - stand: {at: [2.0, 1.15], radius: 0.28, arrive: 3 s}\n"
+    )
+    ran = run(mission(tmp_path, "navigate: {to: [5.3, 0.8]}", world, duration=60), seed=0)
+    s = ran.summary
+    events = [e for row in ran.trace["event"] for e in row.split(";") if e]
+    assert "navigate: held: a step aside offered" in events
+    assert not any("blocked for" in e for e in events)
+    assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 1

@@ -68,6 +68,11 @@ EXPECTED_SPARE_M = 0.05
 #: has a ``hold_timeout``: then after that long, and the way round is taken when the hold
 #: runs out; the same wait applies to a stop short of something on the path (the speed cap)
 HELD_REPLAN_S = 3.0
+#: held this long (s) with no way round that starts clear, a step aside is offered even with
+#: nobody pressed against the robot: held next to a guest, every way round from where the
+#: robot stands can start through them, and the hold would last until ``blocked_timeout``
+#: (docs/navigation.md#the-guard-and-the-planner-share-the-path)
+HELD_ASIDE_S = 6.0
 #: paths are planned with this much more clearance (m) where the room allows it: a margin
 #: for the odometry's drift, which puts the walls and tables a few centimetres nearer the
 #: path than planned, where the guard judging the path stopped the robot
@@ -634,10 +639,15 @@ class Navigate(MotionLeaf):
             self._share([self._to_odom(p) for p in path])
             return
         # no way round starts clear and someone is pressed against the robot (a planner
-        # round them finds no start): offer a step aside, the clearest way, which the robot
-        # takes once released (generated two rooms 26, held to `blocked for 20 s` before)
+        # round them finds no start), or none has for HELD_ASIDE_S: offer a step aside, the
+        # clearest way, which the robot takes once released, and plans again from there
+        # (generated two rooms 26 and crowded restaurant 60, held to `blocked for 20 s`)
         run = self.run
-        if run.obs is None or not any(r < PRESSED_M for r in run.obs.ranges):
+        if run.obs is None:
+            return
+        pressed = any(r < PRESSED_M for r in run.obs.ranges)
+        held_s = run.clock.now() - self.held_since if self.held_since is not None else 0.0
+        if not pressed and held_s < HELD_ASIDE_S - 1e-9:
             return
         from waiterbt.nav.people import escape_path
         from waiterbt.robot.corridor import Corridor
