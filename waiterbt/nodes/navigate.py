@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
 import math
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -89,6 +91,8 @@ ARRIVED_BELIEF_M = 0.15
 #: navigate fails (``navigate: no progress for 90 s``) -- whatever it was doing (held,
 #: stepping aside, a way round that meets the next guest), so no run freezes to the end
 PROGRESS_M = 0.5
+PROGRESS_S = 90.0
+PROGRESS_EVERY_S = 1.0
 #: where the planner round the people seen (0.3 m discs at their echoes, kept off by the full
 #: clearance) finds no path, a second plan models each person by their body -- a disc of
 #: ``PERSON_BODY_RADIUS_M`` (the largest guest) centred ``PERSON_BODY_M`` beyond the echo,
@@ -98,8 +102,6 @@ PROGRESS_M = 0.5
 PERSON_BODY_M = 0.25
 PERSON_BODY_RADIUS_M = 0.28
 PEOPLE_CLEARANCE_M = 0.1
-PROGRESS_S = 90.0
-PROGRESS_EVERY_S = 1.0
 
 
 class Navigate(MotionLeaf):
@@ -281,45 +283,39 @@ class Navigate(MotionLeaf):
 
         return max([self.clearance_m] + [m + self.corner_cut_m + SHORTCUT_M for m in margins])
 
-    def _planner(self) -> PathPlanner:
-        """The map's planner; one that also keeps off the people seen now, if any."""
-        return self._planners()[0]
-
-    def _planners(self) -> list[PathPlanner]:
-        """The planners to try, in turn: the map's own when nobody the map does not know is
-        seen; else one round the people seen (0.3 m discs at their echoes, the full
-        clearance), then one that passes them closer (their bodies, ``PEOPLE_CLEARANCE_M``
-        off; ``docs/navigation.md#close-past-people``)."""
+    def _planners(self) -> Iterator[PathPlanner]:
+        """The planners to try, in turn, each built when asked for: the map's own when nobody
+        the map does not know is seen; else one round the people seen (0.3 m discs at their
+        echoes, the full clearance), then one that passes them closer (their bodies,
+        ``PEOPLE_CLEARANCE_M`` off; ``docs/navigation.md#close-past-people``)."""
         from waiterbt.nav.people import PERSON_RADIUS_M, unexplained_echoes
         from waiterbt.nav.planner import SHORTCUT_M, PathPlanner
 
         static = self.planner_static()
         run = self.run
         if run.obs is None:
-            return [static]
+            yield static
+            return
         here = self._to_map(run.pose())
         bearings = np.radians(np.asarray(run.robot.ir.bearings_deg, dtype=float))
         people = unexplained_echoes(
             self.outlines, here, run.obs.ranges, bearings, run.robot.radius_m, EXPLAINED_M
         )
         if not people:
-            return [static]
+            yield static
+            return
         # someone the map does not know is near: plan round them this time
         world, inflate = self.nav_map.world, static.inflate_m
-        extra = [(p, PERSON_RADIUS_M) for p in people]
+        yield PathPlanner(world, inflate, [(p, PERSON_RADIUS_M) for p in people], SHORTCUT_M)
+        # the planner grows every disc by its inflation (the map's clearance): take that back
+        # so each body is kept PEOPLE_CLEARANCE_M off
+        grow = max(PERSON_BODY_RADIUS_M + PEOPLE_CLEARANCE_M - (inflate - run.robot.radius_m), 0)
         bodies = []
         for x, y in people:
             d = math.hypot(x - here[0], y - here[1])
             ux, uy = ((x - here[0]) / d, (y - here[1]) / d) if d > 1e-9 else (0.0, 0.0)
-            centre = (x + PERSON_BODY_M * ux, y + PERSON_BODY_M * uy)
-            # the planner grows every disc by its inflation (the map's clearance): take that
-            # back so the body is kept PEOPLE_CLEARANCE_M off
-            grow = PERSON_BODY_RADIUS_M + PEOPLE_CLEARANCE_M - (inflate - run.robot.radius_m)
-            bodies.append((centre, max(grow, 0.0)))
-        return [
-            PathPlanner(world, inflate, extra, SHORTCUT_M),
-            PathPlanner(world, inflate, bodies, SHORTCUT_M),
-        ]
+            bodies.append(((x + PERSON_BODY_M * ux, y + PERSON_BODY_M * uy), grow))
+        yield PathPlanner(world, inflate, bodies, SHORTCUT_M)
 
     def initialise(self) -> None:
         self.held_since = None
@@ -427,7 +423,7 @@ class Navigate(MotionLeaf):
         self,
         here: tuple[float, float],
         ranges: Any,
-        planners: list[PathPlanner] | None = None,
+        planners: Iterator[PathPlanner] | None = None,
     ) -> tuple[list[tuple[float, float]] | None, PathPlanner]:
         """The first path (map frame) to one of the place's goals, up to ``TRIES``, that
         starts clear in the IR, by the first of :meth:`_planners` that has one (the map's
@@ -437,8 +433,9 @@ class Navigate(MotionLeaf):
         from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
 
         run = self.run
-        planners = planners or self._planners()
-        for planner in planners:
+        first: PathPlanner | None = None
+        for planner in planners if planners is not None else self._planners():
+            first = first or planner
             goals = goal_candidates(
                 self.nav_map, planner, self.to, self.side, here, self.gap_m, run.robot
             )
@@ -452,7 +449,8 @@ class Navigate(MotionLeaf):
                 if path is not None and first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
                     return path, planner
                 # else it would start straight at someone the IR sees close by
-        return None, planners[0]
+        assert first is not None  # there is always the map's own, or the one round people
+        return None, first
 
     def _step_aside(self, why: str) -> bool:
         """Start a step aside (up to 0.3 m the clearest way, ``escape_path``) if there is
@@ -672,9 +670,12 @@ class Navigate(MotionLeaf):
         if self.corridor is None:
             self.corridor = Corridor(run.robot)
         planners = self._planners()
-        if planners[0] is self.planner_static():
+        first = next(planners)
+        if first is self.planner_static():
             return None  # nobody the map does not know: nothing to plan round
-        path, _ = self._plan(self._to_map(run.pose()), run.obs.ranges, planners)
+        path, _ = self._plan(
+            self._to_map(run.pose()), run.obs.ranges, itertools.chain([first], planners)
+        )
         return path
 
     def _wait_out_detour(
