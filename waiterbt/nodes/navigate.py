@@ -2,7 +2,9 @@
 
 from __future__ import annotations
 
+import itertools
 import math
+from collections.abc import Iterator
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
@@ -68,6 +70,11 @@ EXPECTED_SPARE_M = 0.05
 #: has a ``hold_timeout``: then after that long, and the way round is taken when the hold
 #: runs out; the same wait applies to a stop short of something on the path (the speed cap)
 HELD_REPLAN_S = 3.0
+#: held this long (s) with no way round that starts clear, a step aside is offered even with
+#: nobody pressed against the robot: held next to a guest, every way round from where the
+#: robot stands can start through them, and the hold would last until ``blocked_timeout``
+#: (docs/navigation.md#the-guard-and-the-planner-share-the-path)
+HELD_ASIDE_S = 6.0
 #: paths are planned with this much more clearance (m) where the room allows it: a margin
 #: for the odometry's drift, which puts the walls and tables a few centimetres nearer the
 #: path than planned, where the guard judging the path stopped the robot
@@ -86,6 +93,15 @@ ARRIVED_BELIEF_M = 0.15
 PROGRESS_M = 0.5
 PROGRESS_S = 90.0
 PROGRESS_EVERY_S = 1.0
+#: where the planner round the people seen (0.3 m discs at their echoes, kept off by the full
+#: clearance) finds no path, a second plan models each person by their body -- a disc of
+#: ``PERSON_BODY_RADIUS_M`` (the largest guest) centred ``PERSON_BODY_M`` beyond the echo,
+#: along the sensor's ray (the echo is the near side of them) -- kept ``PEOPLE_CLEARANCE_M``
+#: off the robot's rim: more than the guard's margin, so the guard does not stop for them,
+#: and less than the map's clearance (m; docs/navigation.md#close-past-people)
+PERSON_BODY_M = 0.25
+PERSON_BODY_RADIUS_M = 0.28
+PEOPLE_CLEARANCE_M = 0.1
 
 
 class Navigate(MotionLeaf):
@@ -267,25 +283,39 @@ class Navigate(MotionLeaf):
 
         return max([self.clearance_m] + [m + self.corner_cut_m + SHORTCUT_M for m in margins])
 
-    def _planner(self) -> PathPlanner:
-        """The map's planner; one that also keeps off the people seen now, if any."""
+    def _planners(self) -> Iterator[PathPlanner]:
+        """The planners to try, in turn, each built when asked for: the map's own when nobody
+        the map does not know is seen; else one round the people seen (0.3 m discs at their
+        echoes, the full clearance), then one that passes them closer (their bodies,
+        ``PEOPLE_CLEARANCE_M`` off; ``docs/navigation.md#close-past-people``)."""
         from waiterbt.nav.people import PERSON_RADIUS_M, unexplained_echoes
         from waiterbt.nav.planner import SHORTCUT_M, PathPlanner
 
         static = self.planner_static()
         run = self.run
         if run.obs is None:
-            return static
+            yield static
+            return
         here = self._to_map(run.pose())
         bearings = np.radians(np.asarray(run.robot.ir.bearings_deg, dtype=float))
         people = unexplained_echoes(
             self.outlines, here, run.obs.ranges, bearings, run.robot.radius_m, EXPLAINED_M
         )
         if not people:
-            return static
+            yield static
+            return
         # someone the map does not know is near: plan round them this time
-        extra = [(p, PERSON_RADIUS_M) for p in people]
-        return PathPlanner(self.nav_map.world, static.inflate_m, extra, SHORTCUT_M)
+        world, inflate = self.nav_map.world, static.inflate_m
+        yield PathPlanner(world, inflate, [(p, PERSON_RADIUS_M) for p in people], SHORTCUT_M)
+        # the planner grows every disc by its inflation (the map's clearance): take that back
+        # so each body is kept PEOPLE_CLEARANCE_M off
+        grow = max(PERSON_BODY_RADIUS_M + PEOPLE_CLEARANCE_M - (inflate - run.robot.radius_m), 0)
+        bodies = []
+        for x, y in people:
+            d = math.hypot(x - here[0], y - here[1])
+            ux, uy = ((x - here[0]) / d, (y - here[1]) / d) if d > 1e-9 else (0.0, 0.0)
+            bodies.append(((x + PERSON_BODY_M * ux, y + PERSON_BODY_M * uy), grow))
+        yield PathPlanner(world, inflate, bodies, SHORTCUT_M)
 
     def initialise(self) -> None:
         self.held_since = None
@@ -343,29 +373,13 @@ class Navigate(MotionLeaf):
             # e-stopped again and again where it started (someone pressed against the robot
             # beside its way, which each new plan brushes): stepping away first, then plan
             return
-        nav_map = self.nav_map
-        planner = self._planner()
         here = self._to_map(run.pose())
-        from waiterbt.nav.goals import goal_candidates
-        from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
         from waiterbt.robot.corridor import Corridor
 
         if self.corridor is None:
             self.corridor = Corridor(run.robot)
         ranges = run.obs.ranges if run.obs is not None else ()
-        path = None
-        goals = goal_candidates(nav_map, planner, self.to, self.side, here, self.gap_m, run.robot)
-        wide = self.planner_wide() if planner is self.planner_static() else None
-        for goal in goals[:TRIES]:
-            path = None
-            if wide is not None and wide.is_free(goal):
-                path = wide.plan(here, goal)  # wider of the map where the room allows
-            if path is None:
-                path = planner.plan(here, goal)
-            if path is not None and not first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
-                path = None  # it would start straight at someone the IR sees close by
-            if path is not None:
-                break
+        path, planner = self._plan(here, ranges)
         self.planned_at = run.clock.now()
         self.aside = False
         self.closing = False  # planned afresh (after a hold, too): not the last move any more
@@ -404,6 +418,39 @@ class Navigate(MotionLeaf):
             self.no_path_since = None
             run.emit(f"navigate: {len(path) - 1} legs to {self._label()}")
         self._follow(path, planner)
+
+    def _plan(
+        self,
+        here: tuple[float, float],
+        ranges: Any,
+        planners: Iterator[PathPlanner] | None = None,
+    ) -> tuple[list[tuple[float, float]] | None, PathPlanner]:
+        """The first path (map frame) to one of the place's goals, up to ``TRIES``, that
+        starts clear in the IR, by the first of :meth:`_planners` that has one (the map's
+        own tried wider first, ``WIDE_SPARE_M``); and the planner it came from (the first
+        one when none has a path)."""
+        from waiterbt.nav.goals import goal_candidates
+        from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
+
+        run = self.run
+        first: PathPlanner | None = None
+        for planner in planners if planners is not None else self._planners():
+            first = first or planner
+            goals = goal_candidates(
+                self.nav_map, planner, self.to, self.side, here, self.gap_m, run.robot
+            )
+            wide = self.planner_wide() if planner is self.planner_static() else None
+            for goal in goals[:TRIES]:
+                path = None
+                if wide is not None and wide.is_free(goal):
+                    path = wide.plan(here, goal)  # wider of the map where the room allows
+                if path is None:
+                    path = planner.plan(here, goal)
+                if path is not None and first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
+                    return path, planner
+                # else it would start straight at someone the IR sees close by
+        assert first is not None  # there is always the map's own, or the one round people
+        return None, first
 
     def _step_aside(self, why: str) -> bool:
         """Start a step aside (up to 0.3 m the clearest way, ``escape_path``) if there is
@@ -590,10 +637,15 @@ class Navigate(MotionLeaf):
             self._share([self._to_odom(p) for p in path])
             return
         # no way round starts clear and someone is pressed against the robot (a planner
-        # round them finds no start): offer a step aside, the clearest way, which the robot
-        # takes once released (generated two rooms 26, held to `blocked for 20 s` before)
+        # round them finds no start), or none has for HELD_ASIDE_S: offer a step aside, the
+        # clearest way, which the robot takes once released, and plans again from there
+        # (generated two rooms 26 and crowded restaurant 60, held to `blocked for 20 s`)
         run = self.run
-        if run.obs is None or not any(r < PRESSED_M for r in run.obs.ranges):
+        if run.obs is None:
+            return
+        pressed = any(r < PRESSED_M for r in run.obs.ranges)
+        held_s = run.clock.now() - self.held_since if self.held_since is not None else 0.0
+        if not pressed and held_s < HELD_ASIDE_S - 1e-9:
             return
         from waiterbt.nav.people import escape_path
         from waiterbt.robot.corridor import Corridor
@@ -610,8 +662,6 @@ class Navigate(MotionLeaf):
     def _way_round(self) -> list[tuple[float, float]] | None:
         """A path (map frame) round the people seen now that starts clear, or None (nobody
         the map does not know is seen, or no such path)."""
-        from waiterbt.nav.goals import goal_candidates
-        from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
         from waiterbt.robot.corridor import Corridor
 
         run = self.run
@@ -619,19 +669,14 @@ class Navigate(MotionLeaf):
             return None
         if self.corridor is None:
             self.corridor = Corridor(run.robot)
-        planner = self._planner()
-        if planner is self.planner_static():
+        planners = self._planners()
+        first = next(planners)
+        if first is self.planner_static():
             return None  # nobody the map does not know: nothing to plan round
-        nav_map = self.nav_map
-        here = self._to_map(run.pose())
-        goals = goal_candidates(nav_map, planner, self.to, self.side, here, self.gap_m, run.robot)
-        for goal in goals[:TRIES]:
-            path = planner.plan(here, goal)
-            if path is not None and first_leg_clear(
-                self.corridor, run.obs.ranges, path, CLEAR_START_M
-            ):
-                return path
-        return None
+        path, _ = self._plan(
+            self._to_map(run.pose()), run.obs.ranges, itertools.chain([first], planners)
+        )
+        return path
 
     def _wait_out_detour(
         self, planner: PathPlanner, here: tuple[float, float], path: list[tuple[float, float]]
