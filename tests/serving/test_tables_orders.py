@@ -3,6 +3,7 @@ service in a short mission (glasses leave the tray, the counts); undelivered ord
 
 from __future__ import annotations
 
+import math
 from pathlib import Path
 
 import pytest
@@ -318,3 +319,63 @@ def test_an_order_placed_while_the_glasses_are_filled_joins_the_trip(run, tmp_pa
     assert sum(e.startswith("deliver: ") and " then " in e for e in every) == 1
     assert handed[1] is not None and handed[2] is not None
     assert s["drinks_delivered"] == 9 and s["tray_glasses"] == 0
+
+
+# a guest stands at t1's side facing the bar, which the map does not know: the nearest spot
+# from the bar is theirs, and the IR sees them only on the way
+GUARDED = """\
+room: {width: 6, height: 7}
+robot: {start: [3, 5.7]}
+objects:
+  - box: {name: bar, at: [3, 6.7], size: [2, 0.6]}
+  - table: {name: t1, at: [3, 2.0], radius: 0.4}
+guests:
+  - stand: {at: [3, 2.66]}
+orders:
+  - {at: 1 s, table: t1, drinks: 1}
+  - {at: 60 s, table: t1, drinks: 1}
+"""
+
+GUARDED_MISSION = """\
+mission: t
+duration: 100
+limits: {{speed: 0.3, accel: 0.3, jerk: 0.5, emergency: {{accel: 1.0, jerk: 5.0}}}}
+robot: {robot}
+world: room.yaml
+tree:
+  repeat:
+    child:
+      selector:
+        - estop_guard: {{range: 0.3, mode: resume, clear_for: 1 s, hold_timeout: 5 s}}
+        - force_success:
+            child:
+              sequence:
+                - navigate: {{to: bar}}
+                - next_orders: {{wait_for: 60 s}}
+                - load: {{seconds_per_glass: 2 s}}
+                - deliver: {{seconds_per_glass: 1 s}}
+"""
+
+
+def test_the_next_leg_to_a_table_heads_for_the_side_it_took_its_drinks_at(run, tmp_path):
+    # the first trip finds the guest on the way (e-stop, held 5 s, a way round) and hands the
+    # drinks over at another side; the second trip to t1 heads there at once: one plan, no
+    # stop, 14 s from the order to the table (before: the guest's side again, stopped short
+    # of them, 5 s waited, planned round: 22.3 s)
+    (tmp_path / "room.yaml").write_text(GUARDED)
+    path = tmp_path / "m.yaml"
+    path.write_text(GUARDED_MISSION.format(robot=ROBOT))
+    ran = run(str(path), seed=1)
+    s = ran.summary
+    assert s["collisions"] == 0 and not s["spilled"]
+    (at1, _, _, handed1), (at2, _, _, handed2) = s["order_log"]
+    assert handed1 is not None and handed2 is not None
+    tr = ran.trace
+    rows = list(zip(tr["t"], tr["event"], tr["x"], tr["y"], strict=True))
+    events = [x for t, e, _, _ in rows if at2 <= t <= handed2 and e for x in e.split(";")]
+    assert sum(e.startswith("navigate: ") and " legs to t1" in e for e in events) == 1
+    assert not any(e == "estop" or "stopped short" in e or "held" in e for e in events)
+    assert handed2 - at2 < 16.0 < handed1 - at1
+    # it took them where the first trip did: within 0.2 m (odometry) of that hand-over
+    first, second = (min(rows, key=lambda r, h=h: abs(r[0] - h))[2:] for h in (handed1, handed2))
+    assert math.dist(first, second) < 0.2

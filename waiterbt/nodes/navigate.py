@@ -174,6 +174,10 @@ class Navigate(MotionLeaf):
         super().__init__(name)
         self.to = to
         self.side = side
+        #: with ``side: nearest``, the free spots of the place are tried nearest this point
+        #: (map frame) first instead of nearest the robot: ``deliver`` sets it to where a
+        #: table last took its drinks (docs/serving.md#table-service); None: the robot
+        self.prefer: tuple[float, float] | None = None
         self.gap_m = gap
         self.clearance_m = clearance
         self.corner_cut_m = corner_cut
@@ -354,7 +358,8 @@ class Navigate(MotionLeaf):
             self.corridor = Corridor(run.robot)
         ranges = run.obs.ranges if run.obs is not None else ()
         path = None
-        goals = goal_candidates(nav_map, planner, self.to, self.side, here, self.gap_m, run.robot)
+        near = here if self.prefer is None else self.prefer
+        goals = goal_candidates(nav_map, planner, self.to, self.side, near, self.gap_m, run.robot)
         wide = self.planner_wide() if planner is self.planner_static() else None
         for goal in goals[:TRIES]:
             path = None
@@ -624,7 +629,8 @@ class Navigate(MotionLeaf):
             return None  # nobody the map does not know: nothing to plan round
         nav_map = self.nav_map
         here = self._to_map(run.pose())
-        goals = goal_candidates(nav_map, planner, self.to, self.side, here, self.gap_m, run.robot)
+        near = here if self.prefer is None else self.prefer
+        goals = goal_candidates(nav_map, planner, self.to, self.side, near, self.gap_m, run.robot)
         for goal in goals[:TRIES]:
             path = planner.plan(here, goal)
             if path is not None and first_leg_clear(

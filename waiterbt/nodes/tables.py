@@ -46,6 +46,9 @@ from waiterbt.world.orders import Order, OrderBook, table_names
 
 #: up to this many stops the stop order is exact (every permutation)
 EXACT_STOPS = 4
+#: a table's remembered spot (where it last took its drinks) is driven to when its path is
+#: at most this much longer than the path to the table's nearest free spot (m)
+PREFER_EXTRA_M = 2.0
 ORDERS_KEY = "orders"
 DONE_KEY = "orders_done"
 TABLES_KEY = "orders_max_tables"
@@ -422,6 +425,9 @@ class Deliver(Leaf):
             "blocked_timeout": blocked_timeout,
         }
         self.slosh_margin = slosh_margin
+        #: table -> where (map frame) it last took its drinks, this run: standing guests keep
+        #: their places, so the next leg to that table heads there first
+        self.spots: dict[str, tuple[float, float]] = {}
         self.stops: list[tuple[str, tuple[Order, ...]]] = []
         self.at_stop = 0
         self.phase = "go"
@@ -438,6 +444,7 @@ class Deliver(Leaf):
         self.blackboard.register_key(DONE_KEY, access=Access.WRITE)
         self.setup_kwargs = kwargs
         self.shared = None
+        self.spots = {}
 
     def _navigate(self, table: str) -> Navigate:
         nav = Navigate(f"{self.name} to {table}", table, **self.nav_params)
@@ -482,7 +489,8 @@ class Deliver(Leaf):
         points = [here]
         gap = self.nav_params["gap"]
         for t in tables:
-            goals = goal_candidates(nav_map, planner, t, "nearest", here, gap, run.robot)
+            spot = self._spot(t, here, probe)
+            goals = goal_candidates(nav_map, planner, t, "nearest", spot or here, gap, run.robot)
             points.append(goals[0] if goals else here)  # no free spot now: navigate will say
         limits = run.engine.limits
         times = [[0.0] * len(points) for _ in points]
@@ -501,6 +509,33 @@ class Deliver(Leaf):
         table = self.stops[self.at_stop][0]
         self.tried[table] = self.tried.get(table, 0) + 1
         self.nav = self._navigate(table)
+        if table in self.spots:
+            here = self.nav._to_map(self.run.pose())
+            self.nav.prefer = self._spot(table, here, self.nav)
+
+    def _spot(
+        self, table: str, here: tuple[float, float], nav: Navigate
+    ) -> tuple[float, float] | None:
+        """Where the leg to ``table`` should head first: the spot where it last took its
+        drinks, unless the map's path there is more than :data:`PREFER_EXTRA_M` longer than
+        the path to its nearest free spot (the robot comes from the other side); None: the
+        nearest free spot."""
+        spot = self.spots.get(table)
+        if spot is None:
+            return None
+        from waiterbt.nav.goals import goal_candidates
+        from waiterbt.nav.planner import path_length
+
+        planner = nav.planner_static()
+        gap = self.nav_params["gap"]
+        lengths = []
+        for near in (spot, here):
+            goals = goal_candidates(
+                nav.nav_map, planner, table, "nearest", near, gap, self.run.robot
+            )
+            path = planner.plan(here, goals[0]) if goals else None
+            lengths.append(path_length(path) if path is not None else math.inf)
+        return spot if lengths[0] <= lengths[1] + PREFER_EXTRA_M else None
 
     def _defer(self) -> bool:
         """Put the current stop, whose leg failed, after the other stops still to visit
@@ -531,6 +566,8 @@ class Deliver(Leaf):
             status = self.nav.status
             if status == Status.RUNNING:
                 return Status.RUNNING
+            if status != Status.SUCCESS:
+                self.spots.pop(table, None)  # not (or no longer) the way to it
             if status != Status.SUCCESS and self.tried[table] < self.tries:
                 if self._defer():  # the other tables first: the people may have moved on
                     run.emit(
@@ -560,6 +597,8 @@ class Deliver(Leaf):
         # check: the glasses have left the tray (the observation's tray sensor)
         have = glasses_on_tray(run)
         if have is not None and have <= self.expect:
+            assert self.nav is not None
+            self.spots[table] = self.nav._to_map(run.pose())
             done = (
                 self.blackboard.get(DONE_KEY) if self.blackboard.exists(DONE_KEY) else frozenset()
             )
