@@ -13,7 +13,21 @@ held by the e-stop guard (``estop`` to ``resume``, or to ``hold timeout``: the g
 gave the hold up), and how often a leg failed:
 
     python bench/tables_breakdown.py missions/tables.yaml --seeds 0..19 [--world W] \\
-        [--duration 600] [--keep DIR]
+        [--duration 600] [--keep DIR] [--tail 0.08]
+
+With ``--tail F``, the slowest share ``F`` of the orders placed at least 120 s before the end
+(undelivered ones counted to the end) is listed order by order, and on average, split into
+
+- ``away``: from its placing to the start of its trip's load, the robot was out on a trip
+  that had already left, or driving back to the bar,
+- ``queue``: in that time it stood at the bar or filled another trip's glasses (the tray
+  full, or another table's turn),
+- ``load``: its own glasses filled (from its placing, when it joined a load under way),
+- ``stops``: on its trip, the time to the hand-over before its own (the trip's earlier tables),
+- ``leg``: the leg to its table (the rest of the trip);
+
+with the time it was held by the guard and its e-stops, and how long after the robot's last
+departure it was placed (a robot that waited that long at the bar would have taken it).
 """
 
 from __future__ import annotations
@@ -139,6 +153,8 @@ def analyse(summary: dict[str, Any], timeline: list[dict[str, Any]]) -> dict[str
         orders = int(taken.split()[1]) if taken else 0
         trips.append((tables, orders, b - a))
     return {
+        "events": evs,
+        "holds": holds,
         "trips": trips,
         "spans": sp,
         "parts": parts,
@@ -149,6 +165,95 @@ def analyse(summary: dict[str, Any], timeline: list[dict[str, Any]]) -> dict[str
     }
 
 
+def slowest(result: dict[str, Any], due_s: float = 120.0) -> list[dict[str, Any]]:
+    """Each order placed at least ``due_s`` before the end, its time split as ``--tail``
+    says (the module docstring)."""
+    s, sp, evs = result["summary"], result["spans"], result["events"]
+    end = s["sim_time_s"]
+    delivers = [(a, b) for n, a, b in sp if n == "Deliver"]
+    loads = [(a, b) for n, a, b in sp if n == "Load"]
+    handovers = sorted(t for t, name in evs if name.startswith("delivered "))
+    rows = []
+    for at, table, drinks, handed in s["order_log"]:
+        if at > end - due_s:
+            continue
+        fin = end if handed is None else handed
+        row = {"seed": s["seed"], "at": at, "table": table, "drinks": drinks}
+        row |= {"delivered": handed is not None, "total": fin - at, "load": 0.0}
+        row |= {"stops": 0.0, "leg": 0.0, "stop": "", "joined": False}
+        until = fin
+        trip = next(
+            ((a, b) for a, b in delivers if handed is not None and a <= handed <= b + 1e-6), None
+        )
+        if trip is not None:
+            load = max(
+                (x for x in loads if x[1] <= trip[0] + 1e-6), key=lambda x: x[1], default=None
+            )
+            until = trip[0]
+            if load is not None and load[1] >= at - 1e-6:  # its glasses were filled then
+                until = max(load[0], at)
+                row["load"] = load[1] - until
+                row["joined"] = load[0] < at
+            plan = next(
+                (n for t, n in evs if abs(t - trip[0]) < 0.2 and n.startswith("deliver: ")), ""
+            )
+            tables = plan.removeprefix("deliver: ").split(" then ")
+            row["stop"] = f"{tables.index(table) + 1 if table in tables else '?'}/{len(tables)}"
+            before = [t for t in handovers if trip[0] <= t < fin - 1e-6]
+            row["stops"] = before[-1] - trip[0] if before else 0.0
+            row["leg"] = fin - trip[0] - row["stops"]
+        row["away"] = sum(
+            overlap(at, until, [(a, b)]) for n, a, b in sp if n in ("Deliver", "Navigate")
+        )
+        row["queue"] = sum(
+            overlap(at, until, [(a, b)]) for n, a, b in sp if n in ("Next Orders", "Load")
+        )
+        row["held"] = overlap(at, fin, result["holds"])
+        row["estops"] = sum(1 for t, n in evs if at <= t <= fin and n == "estop")
+        during = next((n for n, a, b in sp if a <= at < b), "")
+        left = max((a for a, _ in delivers if a <= at), default=None)
+        row["placed"] = during + (
+            f" {at - left:.0f} s after the robot left"
+            if during == "Deliver" and left is not None
+            else ""
+        )
+        rows.append(row)
+    return rows
+
+
+def print_tail(results: list[dict[str, Any]], share: float) -> None:
+    rows = sorted((r for res in results for r in slowest(res)), key=lambda r: -r["total"])
+    if not rows:
+        return
+    k = max(1, round(share * len(rows)))
+    keys = ("away", "queue", "load", "stops", "leg")
+    print(
+        f"the slowest {k} of {len(rows)} orders placed at least 120 s before the end "
+        f"(from {rows[k - 1]['total']:.0f} s; {sum(not r['delivered'] for r in rows[:k])} of "
+        "them not delivered, counted to the end):"
+    )
+    for name, sel in (("slowest", rows[:k]), ("all", rows)):
+        total = sum(r["total"] for r in sel)
+        parts = ", ".join(
+            f"{key} {sum(r[key] for r in sel) / len(sel):.0f} s "
+            f"({100 * sum(r[key] for r in sel) / total:.0f} %)"
+            for key in keys
+        )
+        print(
+            f"  {name:>7}, mean {total / len(sel):.0f} s: {parts}; held "
+            f"{sum(r['held'] for r in sel) / len(sel):.0f} s, e-stops "
+            f"{sum(r['estops'] for r in sel) / len(sel):.1f}"
+        )
+    for r in rows[:k]:
+        print(
+            f"  seed {r['seed']:>3} {r['at']:5.0f} s {r['table']:>8} x{r['drinks']} "
+            f"{r['total']:4.0f} s{'' if r['delivered'] else ' (not delivered)'}: "
+            + ", ".join(f"{key} {r[key]:.0f}" for key in keys)
+            + f"; stop {r['stop'] or '-'}{' (joined while loading)' if r['joined'] else ''}"
+            f"; held {r['held']:.0f} s, {r['estops']} e-stops; placed during {r['placed']}"
+        )
+
+
 def main() -> None:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     p.add_argument("mission")
@@ -156,6 +261,7 @@ def main() -> None:
     p.add_argument("--world")
     p.add_argument("--duration", default="600")
     p.add_argument("--keep", type=Path, help="keep each run's timeline and summary here")
+    p.add_argument("--tail", type=float, help="list the slowest share of the orders (0..1)")
     args = p.parse_args()
     first, last = (int(x) for x in args.seeds.split(".."))
     keep = args.keep or Path(tempfile.mkdtemp())
@@ -221,6 +327,8 @@ def main() -> None:
     print(
         f"collisions {sum(x['collisions'] for x in s)}, spills {sum(bool(x['spilled']) for x in s)}"
     )
+    if args.tail:
+        print_tail(results, args.tail)
 
 
 if __name__ == "__main__":
