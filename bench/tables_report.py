@@ -9,6 +9,14 @@ have are counted, and the ratio of their orders delivered per hour is printed wi
 percentile bootstrap of ``bench/tables_ratio.py`` (each folder's runs resampled on their own),
 with the bootstrap that resamples the seeds as pairs (the same seed is the same orders and
 guests for both), and the ratio's ceiling: every order placed delivered by multi-stop.
+
+With ``--paired`` (two folders of the same mission and world, before and after a change),
+the differences second minus first of the share of the first 480 s delivered and of the
+pooled order-to-table p50 and p95 are printed with the 95 % bootstrap that resamples the
+seeds as pairs (4000 resamples; a p95 the pooled curve does not reach counts as the longest
+time seen, so a difference to it is a bound):
+
+    python bench/tables_report.py --paired BEFORE AFTER
 """
 
 from __future__ import annotations
@@ -20,6 +28,7 @@ from typing import Any
 
 import numpy as np
 
+from waiterbt.core.survival import kaplan_meier
 from waiterbt.tools.stats import aggregate
 
 
@@ -73,12 +82,61 @@ def report(name: str, runs: list[dict[str, Any]]) -> dict[str, Any]:
     return a
 
 
+def quantile_s(runs: list[dict[str, Any]], q: float) -> float:
+    """The pooled Kaplan-Meier quantile of the runs' order-to-table times (s); the longest
+    time seen when the curve does not get there."""
+    times, seen = [], []
+    for r in runs:
+        end = r["sim_time_s"]
+        for at, _table, _drinks, handed in r["order_log"]:
+            times.append((end if handed is None else handed) - at)
+            seen.append(handed is not None)
+    value = kaplan_meier(times, seen).quantile(q)
+    return max(times, default=0.0) if value is None else value
+
+
+def differences(before: list[dict[str, Any]], after: list[dict[str, Any]]) -> None:
+    """The paired bootstrap of the after - before differences (the module docstring)."""
+    n = len(before)
+    rng = np.random.default_rng(0)
+    picks = rng.integers(0, n, size=(4000, n))
+
+    def share(runs: list[dict[str, Any]], idx: np.ndarray) -> float:
+        due = sum(runs[i]["orders_due"] for i in idx)
+        return sum(runs[i]["orders_due_delivered"] for i in idx) / due if due else 0.0
+
+    every = np.arange(n)
+    d = share(after, every) - share(before, every)
+    ds = [share(after, i) - share(before, i) for i in picks]
+    lo, hi = np.percentile(ds, [2.5, 97.5])
+    print(
+        f"paired by seed, after - before: first 480 s delivered {100 * d:+.1f} points "
+        f"(95 % bootstrap {100 * lo:+.1f} to {100 * hi:+.1f})"
+    )
+    for q in (0.5, 0.95):
+        d = quantile_s(after, q) - quantile_s(before, q)
+        ds = [
+            quantile_s([after[k] for k in i], q) - quantile_s([before[k] for k in i], q)
+            for i in picks
+        ]
+        lo, hi = np.percentile(ds, [2.5, 97.5])
+        print(
+            f"  order-to-table p{round(100 * q)} {d:+.0f} s "
+            f"(95 % bootstrap {lo:+.0f} to {hi:+.0f} s)"
+        )
+
+
 def main(folders: list[str]) -> None:
+    pair = "--paired" in folders
+    folders = [f for f in folders if f != "--paired"]
     runs = [read(Path(f)) for f in folders]
     seeds = sorted(set.intersection(*(set(r) for r in runs)))
     print(f"seeds {seeds[0]}..{seeds[-1]} ({len(seeds)})")
     for folder, r in zip(folders, runs, strict=True):
         report(folder, [r[s] for s in seeds])
+    if pair and len(runs) == 2:
+        differences([runs[0][s] for s in seeds], [runs[1][s] for s in seeds])
+        return
     if len(runs) == 2:
         a, b = (np.array([r[s]["orders_delivered"] for s in seeds], float) for r in runs)
         ha, hb = (np.array([r[s]["sim_time_s"] / 3600 for s in seeds]) for r in runs)
