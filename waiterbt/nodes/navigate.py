@@ -190,6 +190,10 @@ class Navigate(MotionLeaf):
         super().__init__(name)
         self.to = to
         self.side = side
+        #: with ``side: nearest``, the free spots of the place are tried nearest this point
+        #: (map frame) first instead of nearest the robot: ``deliver`` sets it to where a
+        #: table last took its drinks (docs/serving.md#table-service); None: the robot
+        self.prefer: tuple[float, float] | None = None
         self.gap_m = gap
         self.clearance_m = clearance
         self.corner_cut_m = corner_cut
@@ -436,8 +440,9 @@ class Navigate(MotionLeaf):
         first: PathPlanner | None = None
         for planner in planners if planners is not None else self._planners():
             first = first or planner
+            near = here if self.prefer is None else self.prefer
             goals = goal_candidates(
-                self.nav_map, planner, self.to, self.side, here, self.gap_m, run.robot
+                self.nav_map, planner, self.to, self.side, near, self.gap_m, run.robot
             )
             wide = self.planner_wide() if planner is self.planner_static() else None
             for goal in goals[:TRIES]:
