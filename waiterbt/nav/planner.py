@@ -31,6 +31,10 @@ from waiterbt.world.shapes import Shape, Vec
 
 #: segments per quarter circle of a grown corner or table
 QUAD_SEGS = 4
+#: how much nearer to the map than where it stands a leg out of the inflated obstacles may
+#: take the robot (m): :meth:`PathPlanner._leaves_safely`
+LEAVE_SLACK_M = 0.01
+
 #: ``navigate``'s simplified paths may pass this much nearer than ``inflate_m`` (m): enough
 #: to skip every other vertex of a grown polygon (a chord over two of its 16 sides dips 2.3 cm)
 SHORTCUT_M = 0.03
@@ -139,7 +143,10 @@ class PathPlanner:
             return None
         path_start = [a]
         if not self.is_free(a):
-            a = self.nearest_free(a)
+            out = self.nearest_free(a)
+            if not self._leaves_safely(a, out):
+                return None
+            a = out
             path_start.append(a)
         if self.sees(a, b):
             return _dedupe(path_start + [b])
@@ -161,6 +168,29 @@ class PathPlanner:
         finally:
             g.remove_nodes_from(["a", "b"])
         return self.simplify(_dedupe(path_start + xy))
+
+    def _leaves_safely(self, a: Vec, out: Vec) -> bool:
+        """Whether the straight leg from ``a`` (inside the inflated obstacles) to ``out``
+        (the nearest free point) keeps the robot's centre as far from the map's objects and
+        walls as it is at ``a``, or at least ``inflate_m``, within 1 cm (``LEAVE_SLACK_M``).
+
+        With people in the map (``extra``) the nearest free point can lie well away, past a
+        table's corner: the straight leg there cut a corner the robot stood 0.37 m from to
+        0.23 m, under its radius (generated restaurant 10 of the table service, a collision).
+        The people are left out here: the guard judges the leg against them."""
+        leg = LineString([a, out])
+        keep = min(self._body_distance(Point(a)), self.inflate_m) - LEAVE_SLACK_M
+        return self._body_distance(leg) >= keep
+
+    def _body_distance(self, geom: shapely.Geometry) -> float:
+        """The least distance (m) of ``geom`` to the map's objects' bodies and the walls."""
+        d = math.inf
+        for obj in self.world.objects:
+            d = min(d, core_geometry(obj).distance(geom) - obj.rounding_m)
+        if self.world.room is not None:
+            w, h = self.world.room
+            d = min(d, box(0.0, 0.0, w, h).exterior.distance(geom))
+        return d
 
     def simplify(self, path: list[Vec]) -> list[Vec]:
         """The path with the vertices a chord may skip while it keeps ``inflate_m`` less
