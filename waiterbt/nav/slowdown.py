@@ -27,8 +27,6 @@ from typing import TYPE_CHECKING, Any, Protocol
 
 from waiterbt.motion.limits import Limits, stopping_distance
 
-Vec = tuple[float, float]
-
 if TYPE_CHECKING:
     from waiterbt.robot.corridor import SweptPath
     from waiterbt.robot.profile import RobotProfile
@@ -50,12 +48,7 @@ class RunContext(Protocol):
     @property
     def dt_s(self) -> float: ...
 
-    @property
-    def obs(self) -> Any: ...  # the latest observation: every IR reading, not only people
-
     def pose(self) -> tuple[float, float]: ...
-
-    def now(self) -> float: ...
 
 
 #: the cap stops the robot this far outside the guard's range (m): the IR's noise, a tick's
@@ -109,33 +102,8 @@ def path_cap(run: RunContext, swept: SweptPath, ranges: Sequence[float]) -> floa
             continue
         free = rule.free_along(ranges, pose, swept)
         if free == free:  # NaN (no data): the guard's to judge
-            free = min(free, _remembered_free(run, rule, swept, ranges, pose))
             cap = min(cap, speed_cap(free, rule.range_m, run.engine.limits, lag, run.dt_s))
     return cap
-
-
-def remembers(run: RunContext) -> bool:
-    """Does a corridor guard's memory hold someone (``waiterbt/robot/tracks.py``)? Then a leaf
-    asks :func:`path_cap` even while the IR sees nobody now: someone in a gap between two
-    cones is still on the way."""
-    return any(rule.sensors == "corridor" and rule.tracks for rule in run.guard.clear_rules())
-
-
-def _remembered_free(
-    run: RunContext, rule: Any, swept: SweptPath, people: Sequence[float], pose: Vec
-) -> float:
-    """The free distance (m) along ``swept`` from ``pose`` to the people the rule's memory
-    holds (remembered where the IR saw them, and along a walker's way:
-    ``waiterbt/robot/tracks.py``), after taking in this tick's frame."""
-    tracks = rule.tracks
-    obs = run.obs
-    if obs is not None:
-        tracks.update(run.now(), pose, obs.ranges, [r == r and abs(r) != math.inf for r in people])
-    if not tracks:
-        return math.inf
-    x, y = pose
-    pts = [(px - x, py - y) for px, py in tracks.points(run.now())]
-    return float(rule.corridor.points_along_path(pts, swept.ahead(pose), rule.margin_m))
 
 
 #: how far along the present velocity :func:`ray_cap` looks (m): the IR's range

@@ -833,12 +833,12 @@ class Navigate(MotionLeaf):
         swept = self.shared
         if swept is None or run.obs is None or self.closing:
             return math.inf
-        from waiterbt.nav.slowdown import path_cap, ray_cap, remembers
+        from waiterbt.nav.slowdown import path_cap, ray_cap
 
         pose = run.pose()
         ranges = run.obs.ranges
         mask = self._people(ranges, pose)
-        if not any(mask) and not remembers(run):
+        if not any(mask):
             return math.inf  # nobody the map does not know: the path keeps off the rest
         # only the people: what the map explains the planner keeps off the path already
         people = tuple(r if m else math.inf for r, m in zip(ranges, mask))

@@ -32,7 +32,6 @@ from typing import Any
 
 from waiterbt.robot.perception import combine_ranges, sensors_near
 from waiterbt.robot.profile import RobotProfile
-from waiterbt.robot.tracks import EchoTracks
 
 Vec = tuple[float, float]
 
@@ -166,52 +165,6 @@ class Corridor:
         if facing and blind == facing:
             return math.nan, None
         return max(best, 0.0), which
-
-    def points_along_path(
-        self, points: Sequence[Vec], path: Sequence[Vec], margin_m: float = 0.05
-    ) -> float:
-        """Free distance (m) along the polyline ``path`` (relative to the robot's centre,
-        starting at it) before the disc of radius + ``margin_m`` first touches one of
-        ``points`` (relative too); ``inf`` when none is touched before the path's end. The
-        measure of :meth:`along_path`, for echo points already placed (the memory of
-        ``waiterbt/robot/tracks.py``): on the first leg only points ahead of the centre."""
-        legs = _legs(path)
-        if not legs or not points:
-            return math.inf
-        hw = self.radius_m + margin_m
-        hw2 = hw * hw
-        best = math.inf
-        for px, py in points:
-            for k, (ax, ay, ux, uy, n, s0) in enumerate(legs):
-                if s0 >= best:
-                    break
-                qx, qy = px - ax, py - ay
-                along = qx * ux + qy * uy
-                lateral = qx * uy - qy * ux
-                if abs(lateral) >= hw:
-                    continue
-                half = math.sqrt(hw2 - lateral * lateral)
-                entry, leave = along - half, along + half
-                if k == 0 and along <= 0.0:
-                    continue
-                if leave <= 0.0 or entry > n:
-                    continue
-                best = min(best, s0 + max(entry, 0.0))
-                break
-        return max(best, 0.0)
-
-
-def _legs(path: Sequence[Vec]) -> list[tuple[float, float, float, float, float, float]]:
-    """The legs of a polyline: start, unit direction, length and the length before it."""
-    legs: list[tuple[float, float, float, float, float, float]] = []
-    s = 0.0
-    for (ax, ay), (bx, by) in zip(path, path[1:]):
-        n = math.hypot(bx - ax, by - ay)
-        if n < 1e-9:
-            continue
-        legs.append((ax, ay, (bx - ax) / n, (by - ay) / n, n, s))
-        s += n
-    return legs
 
 
 def _near_polyline(px: float, py: float, poly: Sequence[Vec], within_m: float) -> bool:
@@ -386,9 +339,6 @@ class ClearRule:
         #: the last free distance along a shared path: (ranges, path, pose, metres), so the
         #: leaf's speed cap (``waiterbt/nav/slowdown.py``) reads it without measuring again
         self.path_free: tuple[Sequence[float], SweptPath, Vec, float] | None = None
-        #: the people seen lately, remembered and followed (``waiterbt/robot/tracks.py``):
-        #: the speed cap judges them too, the guard does not
-        self.tracks = EchoTracks(robot)
 
     def blocked(
         self,
