@@ -13,10 +13,7 @@ of travel, stops the robot before the free distance shrinks to the guard's range
 hard at the range; the guard stays for what the IR did not see coming (a guest stepping
 in, something behind a cone's edge). The follower honours the cap as a separate input
 (``PathFollower.step(..., speed_cap=...)``), applied as ``min()`` with its own corner
-speeds (``docs/navigation.md#slowing-down-before-people``). The cap also judges the people
-the IR saw lately and where the walkers among them go (``waiterbt/robot/tracks.py``): a
-guest in a gap between two cones, a walker closing from the side
-(``docs/navigation.md#the-guards-blind-spots``).
+speeds (``docs/navigation.md#slowing-down-before-people``).
 """
 
 from __future__ import annotations
