@@ -6,8 +6,10 @@
 
 from __future__ import annotations
 
+import argparse
 import csv
 import sys
+from pathlib import Path
 
 import numpy as np
 
@@ -33,4 +35,13 @@ def main(multi: str, single: str) -> None:
 
 
 if __name__ == "__main__":
-    main(*sys.argv[1:3])
+    parser = argparse.ArgumentParser(
+        description="Orders delivered per hour of two table-service sweeps, and their ratio."
+    )
+    parser.add_argument("multi", metavar="MULTI.csv", help="the multi-stop sweep's --out")
+    parser.add_argument("single", metavar="SINGLE.csv", help="one table per trip's --out")
+    args = parser.parse_args(sys.argv[1:])
+    for path in (args.multi, args.single):
+        if not Path(path).is_file():
+            parser.error(f"{path}: no such file")
+    main(args.multi, args.single)

@@ -21,6 +21,7 @@ time seen, so a difference to it is a bound):
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
 from pathlib import Path
@@ -126,11 +127,26 @@ def differences(before: list[dict[str, Any]], after: list[dict[str, Any]]) -> No
         )
 
 
-def main(folders: list[str]) -> None:
-    pair = "--paired" in folders
-    folders = [f for f in folders if f != "--paired"]
+def main(argv: list[str]) -> None:
+    parser = argparse.ArgumentParser(
+        description="The table-service figures of folders of summaries (SEED.json)."
+    )
+    parser.add_argument("folders", nargs="+", metavar="DIR", help="one or two folders")
+    parser.add_argument(
+        "--paired", action="store_true", help="before and after: the differences by seed"
+    )
+    args = parser.parse_args(argv)
+    folders: list[str] = args.folders
+    pair = args.paired
+    if len(folders) > 2 or (pair and len(folders) != 2):
+        parser.error("give one folder, or two (with --paired: exactly two)")
+    for f in folders:
+        if not Path(f).is_dir():
+            parser.error(f"{f}: not a folder")
     runs = [read(Path(f)) for f in folders]
     seeds = sorted(set.intersection(*(set(r) for r in runs)))
+    if not seeds:
+        parser.error(f"no SEED.json summaries common to {', '.join(folders)}")
     print(f"seeds {seeds[0]}..{seeds[-1]} ({len(seeds)})")
     for folder, r in zip(folders, runs, strict=True):
         report(folder, [r[s] for s in seeds])
