@@ -177,6 +177,8 @@ class EstopGuard(Leaf):
         self.margin_m = margin
         self.zones = as_zones(keep_out)
         self.range_m = range
+        #: ((top speed, emergency accel, jerk, lag), keep): range_at's margin, worked out once
+        self._keep: tuple[tuple[float, float, float, float], float] | None = None
         self.mode = mode
         self.stop_kind = stop
         self.clear_for_s = clear_for
@@ -235,8 +237,14 @@ class EstopGuard(Leaf):
         e = run.engine.emergency_limits
         lag = run.robot.wheels.motor_lag_s
         top = run.engine.limits.speed
-        keep = self.range_m - stopping_distance(top, e.accel, e.jerk, lag) - STOP_SPARE_M
-        if keep <= 0.0 or speed >= top:
+        if speed >= top:
+            return self.range_m
+        key = (top, e.accel, e.jerk, lag)
+        if self._keep is None or self._keep[0] != key:  # the limits rarely change: once
+            stop = stopping_distance(top, e.accel, e.jerk, lag)
+            self._keep = (key, self.range_m - stop - STOP_SPARE_M)
+        keep = self._keep[1]
+        if keep <= 0.0:
             return self.range_m
         return min(
             self.range_m, stopping_distance(speed, e.accel, e.jerk, lag) + STOP_SPARE_M + keep
