@@ -41,12 +41,11 @@ def world(tmp_path):
 def test_the_leg_out_never_takes_the_robot_nearer_the_table_than_it_stands(world):
     planner = PathPlanner(world, INFLATE_M, GUESTS)
     assert not planner.is_free(START)
-    standing = Point(START).distance(TABLE)
+    out = planner.nearest_free(START)
+    assert LineString([START, out]).distance(TABLE) < RADIUS_M  # the leg that cut the corner
     path = planner.plan(START, (1.0, 5.0))
-    if path is not None:  # b33afab: a leg 0.213 m from the corner, under the radius
-        nearest = LineString(path).distance(TABLE)
-        assert nearest >= RADIUS_M
-        assert nearest >= standing - 0.01
+    # b33afab: that leg, 0.213 m from the corner; now no path from here (navigate waits)
+    assert path is None
 
 
 def test_without_the_guests_the_leg_out_goes_straight_away(world):
