@@ -368,6 +368,51 @@ def test_a_run_interrupted_by_sigint_leaves_a_readable_recording(tmp_path):
     assert (last.x, last.y) == (0.0, 0.0)  # stopped before the file was closed
 
 
+def test_a_ctrl_c_landing_while_a_chunk_is_written_leaves_a_whole_recording(tmp_path, monkeypatch):
+    """Ctrl-C is taken between two ticks: one landing after a chunk's head is on disk and
+    before its records (the moment a default handler would cut the chunk in two, and the
+    summary then points into it) ends the run ``interrupted`` with every tick's messages
+    readable, none twice."""
+    from waiterbt.mission import load_mission
+    from waiterbt.record.mcap_file import McapStream
+    from waiterbt.record.mcap_recorder import McapRecorder
+    from waiterbt.runtime.runner import RunOptions, run_mission
+
+    raw, finish = McapStream._raw, McapStream._finish_chunk
+    state = {"in_chunk": 0, "chunks": 0, "sent": False}
+
+    def finish_chunk(self: McapStream) -> None:
+        state["in_chunk"], state["chunks"] = 1, state["chunks"] + 1
+        try:
+            finish(self)
+        finally:
+            state["in_chunk"] = 0
+
+    def write(self: McapStream, data: bytes | bytearray) -> None:
+        if state["in_chunk"]:
+            state["in_chunk"] += 1
+            # the third chunk, between its head (1st write) and its records (2nd)
+            if state["in_chunk"] == 3 and state["chunks"] == 3 and not state["sent"]:
+                state["sent"] = True
+                os.kill(os.getpid(), signal.SIGINT)
+        raw(self, data)
+
+    monkeypatch.setattr(McapStream, "_finish_chunk", finish_chunk)
+    monkeypatch.setattr(McapStream, "_raw", write)
+    path = tmp_path / "cut.mcap"
+    result = run_mission(
+        load_mission(COCKTAIL), RunOptions(duration_s=60, recorders=[McapRecorder(path)])
+    )
+    assert state["sent"]
+    assert result.exit_code == 130 and result.summary["status"] == "interrupted"
+    ticks = result.summary["ticks"]
+    assert 0 < ticks < 1200  # ended by the Ctrl-C, not at the duration (1200 ticks)
+    rec = Recording(path)
+    stamps = [t for t, _ in rec.raw["/cmd_vel"]]
+    assert len(stamps) == len(set(stamps)) == len(rec.raw["/odom"]) == ticks
+    assert rec.messages["/waiterbt/events"][-1][1].data == "outcome interrupted"
+
+
 def test_a_hard_killed_run_keeps_every_chunk_written_before_the_kill(tmp_path):
     """SIGKILL: no summary, but every chunk flushed so far (a chunk at least each wall
     second) is readable by a streaming reader, the ticks in it without a gap."""

@@ -23,6 +23,7 @@ import math
 import time
 from array import array
 from collections.abc import Callable, Sequence
+from contextlib import ExitStack
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
@@ -41,6 +42,7 @@ from waiterbt.nodes.run_context import MissionContext
 from waiterbt.plugins import driver_class
 from waiterbt.robot.perception import Observation
 from waiterbt.robot.profile import RobotProfile
+from waiterbt.runtime.interrupts import Interrupts, deferred
 from waiterbt.runtime.outcome import (
     DEFAULT_SIM_DURATION_S,
     EXIT_CODES,
@@ -216,6 +218,9 @@ class Run:
         self.truth: Truth | None = None
         self.final_summary: dict[str, Any] = {}
         self._opened: list[Recorder] = []
+        #: Ctrl-C and kills noted while the loop runs, acted on between ticks
+        #: (:mod:`~waiterbt.runtime.interrupts`)
+        self.interrupts = Interrupts()
 
     @property
     def sim(self) -> SimulatedDriver | None:
@@ -232,6 +237,9 @@ class Run:
     def execute(self) -> RunResult:
         """Open the driver and the records, run the loop, stop the robot, close everything."""
         exit_code = 0
+        # from the loop's start until the records are closed, an interrupt is taken between
+        # two ticks, never in the middle of one (a record half written)
+        signals = ExitStack()
         try:
             if self.driver is None:
                 self.driver = self.driver_cls.open(
@@ -242,6 +250,7 @@ class Run:
             for recorder in self.recorders:
                 recorder.open(self)
                 self._opened.append(recorder)
+            signals.enter_context(deferred(self.interrupts))
             exit_code = self._frozen_loop()
         except KeyboardInterrupt:
             self._end("interrupted", "interrupted (Ctrl-C or a kill)")
@@ -259,7 +268,10 @@ class Run:
             if self.status == "running":  # an unexpected error: still stop and keep the data
                 self._end("error", "an unexpected error in waiterbt (a bug: please report it)")
                 halt(self)
-            self._finish()
+            try:
+                self._finish()
+            finally:
+                signals.close()
         return RunResult(self.final_summary, exit_code, self.jitter, self.transitions)
 
     def _frozen_loop(self) -> int:
@@ -288,6 +300,7 @@ class Run:
             if self.realtime:
                 deadline = self.wait(deadline)
             status = self.tick(tree=True)
+            self.interrupts.check()  # Ctrl-C or a kill: the tick done, end the run here
             running = status == py_trees.common.Status.RUNNING
             # a collision or a spill on the tick the tree ended is still the run's outcome
             incident = self._incident(running)

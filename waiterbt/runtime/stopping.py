@@ -35,12 +35,15 @@ def bring_to_rest(run: RunControl, emergency: bool = False) -> tuple[type, float
     incident: tuple[type, float] | None = None
     if run.driver is None:
         return None
+    interrupts = run.interrupts
+    noted = interrupts.count
     try:
         if run.ctx.moving():
             run.engine.stop("emergency" if emergency else "smooth")
             limit = run.ticks + round(STOP_TIMEOUT_S / run.dt)
             deadline = time.monotonic()
-            while run.ctx.moving() and run.ticks < limit:
+            # another Ctrl-C (noted between ticks) cuts the stop to zero at once
+            while run.ctx.moving() and run.ticks < limit and interrupts.count == noted:
                 if run.realtime:
                     deadline = run.wait(deadline)
                 if not emergency and _guard_sees_danger(run):
@@ -55,7 +58,7 @@ def bring_to_rest(run: RunControl, emergency: bool = False) -> tuple[type, float
                             incident = (kind, t)
                             break
     except KeyboardInterrupt:
-        pass  # a second Ctrl-C: cut to zero at once
+        pass  # an interrupt not deferred (a third Ctrl-C, or off the main thread): zero now
     finally:
         run.driver.stop()
     return incident

@@ -22,6 +22,7 @@ from waiterbt.mission.model import Mission
 from waiterbt.motion.engine import MotionEngine
 from waiterbt.nodes.run_context import MissionContext
 from waiterbt.robot.profile import RobotProfile
+from waiterbt.runtime.interrupts import Interrupts
 from waiterbt.runtime.outcome import Ending, StallWatch
 from waiterbt.world.model import World
 
@@ -126,6 +127,10 @@ class RunControl(RunView, Protocol):
     @property
     def realtime(self) -> bool:
         """Whether the loop waits for wall-clock deadlines (always on something real)."""
+
+    @property
+    def interrupts(self) -> Interrupts:
+        """Ctrl-C and kills noted since the loop started (:mod:`~waiterbt.runtime.interrupts`)."""
 
     def tick(self, tree: bool) -> py_trees.common.Status:
         """One pass of the loop (``tree=False``: without ticking the tree)."""
