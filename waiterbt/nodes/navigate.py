@@ -226,6 +226,9 @@ class Navigate(MotionLeaf):
         self.started_estops = 0
         self.stuck = 0
         self.stuck_since: float | None = None
+        #: the place (``to``, ``side``) of a run cut short while running (terminated INVALID),
+        #: None when the last run ended or none ran: only such a run is "started over"
+        self.interrupted: tuple[Any, str] | None = None
         #: the path shared with the guards now (its free distance caps the speed)
         self.shared: Any = None
         #: stopped short of something on the path by the speed cap, since (mission s)
@@ -331,17 +334,24 @@ class Navigate(MotionLeaf):
         run = self.run
         here = run.pose()
         last = self.started
-        if (
-            run.counters.estops > self.started_estops
+        # started over by an e-stop: the last run was cut short while running (terminated
+        # INVALID, towards the same place) and the e-stop count has grown since it started.
+        # A run that ended (SUCCESS or FAILURE) hands nothing on: before, a fresh leg after
+        # e-stops elsewhere took over a watch whose least was its last arrival, minutes old,
+        # and failed `no progress for 90 s` at its first measure
+        again = (
+            self.interrupted == (self.to, self.side)
+            and run.counters.estops > self.started_estops
             and last is not None
-            and math.dist(here, last) < STUCK_M
-        ):
+        )
+        self.interrupted = None
+        if again and last is not None and math.dist(here, last) < STUCK_M:
             self.stuck += 1  # an e-stop started it over where it started last time
             if self.stuck_since is None:
                 self.stuck_since = self.started_at
         else:
             self.stuck, self.stuck_since = 0, None
-        if run.counters.estops <= self.started_estops or last is None:
+        if not again:
             # a fresh start (not started over by an e-stop): the progress watch starts afresh
             self.goal, self.best_m, self.best_at = None, math.inf, run.clock.now()
             self.measured_at = -math.inf
@@ -911,6 +921,8 @@ class Navigate(MotionLeaf):
     def terminate(self, new_status: Status) -> None:
         if self._grant is not None:
             self._grant.withdraw()
+        if new_status == Status.INVALID and self.status == Status.RUNNING:
+            self.interrupted = (self.to, self.side)  # cut short on the way (an e-stop?)
         super().terminate(new_status)
 
     def _label(self) -> str:
