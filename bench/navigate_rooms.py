@@ -19,6 +19,8 @@ The figures of ``docs/benchmarks.md`` ("Navigate in generated rooms") come from 
 from __future__ import annotations
 
 import argparse
+import contextlib
+import json
 import math
 import statistics
 import sys
@@ -203,10 +205,26 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--failures", action="store_true", help="list every run not home")
     parser.add_argument("--estops", action="store_true", help="list what every e-stop saw")
+    parser.add_argument(
+        "--jsonl",
+        help="also write each room's row to this file (JSON, one a line) as soon as it ends, "
+        "so a run cut short keeps the rooms it finished",
+    )
     args = parser.parse_args(argv)
     seeds = range(args.first, args.first + args.rooms)
-    with ProcessPoolExecutor(args.workers) as pool:
-        rows = list(pool.map(one, [(s, args.guests) for s in seeds]))
+    rows = []
+    with contextlib.ExitStack() as stack:
+        out = (
+            stack.enter_context(Path(args.jsonl).open("w", encoding="utf-8"))
+            if args.jsonl
+            else None
+        )
+        pool = stack.enter_context(ProcessPoolExecutor(args.workers))
+        for row in pool.map(one, [(s, args.guests) for s in seeds]):
+            rows.append(row)
+            if out is not None:
+                out.write(json.dumps(row) + "\n")
+                out.flush()
     print(machine_line())
     n = len(rows)
     home = [r for r in rows if r["status"] == "success" and r["home_m"] <= HOME_M]
