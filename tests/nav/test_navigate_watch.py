@@ -3,12 +3,6 @@ over only when an e-stop cut a run short, never into a fresh start after a run t
 
 from __future__ import annotations
 
-import math
-import sys
-import tempfile
-from pathlib import Path
-
-ROOT = Path(__file__).resolve().parents[2]
 AGAIN = """\
 mission: again
 duration: 140
@@ -52,44 +46,3 @@ def test_a_navigate_that_finished_does_not_hand_its_progress_watch_to_its_next_s
     waits = [k for k, t in enumerate(trace["t"]) if t > estop_at and trace["node"][k] == "Wait"]
     assert waits
     assert abs(trace["true_x"][waits[0]] + 0.6 - 4.0) < 0.15
-
-
-class _Events:
-    """A recorder keeping every trace event of a run."""
-
-    def __init__(self) -> None:
-        self.events: list[tuple[float, str]] = []
-
-    def open(self, run) -> None:  # noqa: ANN001 - the RunView protocol
-        pass
-
-    def tick(self, run, record) -> None:  # noqa: ANN001
-        self.events += [(record.t, e) for e in record.events]
-
-    def close(self, run) -> None:  # noqa: ANN001
-        pass
-
-
-def test_among_walkers_navigate_keeps_to_the_way_round_it_chose():
-    # generated crowded lounge 29 of bench/navigate_rooms.py (the route t1 -> bar -> home):
-    # walkers e-stop the robot every 6-12 s on the way to the bar, and each release planned
-    # the shortest way round the people seen then -- by x 3, then by x 7.75, then back
-    # (docs/navigation.md#keeping-to-a-way-round) -- until the leg failed `no progress for
-    # 90 s` at 225.6 s, 21 e-stops (3206066). Keeping to the way chosen while it stays open
-    # and at most 2 m longer, the route ends home
-    sys.path.insert(0, str(ROOT / "bench"))
-    import navigate_rooms
-
-    import waiterbt
-
-    events = _Events()
-    with tempfile.TemporaryDirectory() as tmp:
-        text, kind, _ = navigate_rooms.route(29, "crowded", Path(tmp))
-        assert kind == "lounge"
-        summary = waiterbt.run_mission(
-            waiterbt.load_mission(text), seed=29, recorders=[events]
-        ).as_dict()
-    assert summary["status"] == "success" and summary["collisions"] == 0
-    assert math.hypot(*summary["true_final_pose"]) <= navigate_rooms.HOME_M
-    assert not [e for _, e in events.events if "no progress" in e]
-    assert [e for _, e in events.events if e.startswith("navigate: keeping to the way round")]

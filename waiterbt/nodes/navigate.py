@@ -102,14 +102,6 @@ PROGRESS_EVERY_S = 1.0
 PERSON_BODY_M = 0.25
 PERSON_BODY_RADIUS_M = 0.28
 PEOPLE_CLEARANCE_M = 0.1
-#: the way round people kept (docs/navigation.md#keeping-to-a-way-round): planning again
-#: round the people seen (after a hold, an e-stop, a step aside), the way the leg's last
-#: plan took is kept -- a path through the point ``KEEP_AHEAD_M`` (m) further along it --
-#: while that starts clear and is at most ``KEEP_M`` (m) longer than the shortest way now
-KEEP_AHEAD_M = 1.0
-KEEP_M = 2.0
-#: ... unless the shortest way passes within this (m) of that point: the same way
-PERSON_RADIUS_KEEP_M = 0.3
 
 
 class Navigate(MotionLeaf):
@@ -248,9 +240,6 @@ class Navigate(MotionLeaf):
         #: length measured towards it (m), when it last fell by ``PROGRESS_M``, and when it
         #: was last measured (mission s)
         self.goal: tuple[float, float] | None = None
-        #: the way the leg's last plan to the place took (map frame), kept when planning
-        #: again round people (``KEEP_M``); None at a fresh start
-        self.way: list[tuple[float, float]] | None = None
         self.best_m = math.inf
         self.best_at = 0.0
         self.measured_at = -math.inf
@@ -366,7 +355,6 @@ class Navigate(MotionLeaf):
             # a fresh start (not started over by an e-stop): the progress watch starts afresh
             self.goal, self.best_m, self.best_at = None, math.inf, run.clock.now()
             self.measured_at = -math.inf
-            self.way = None
         estops = run.counters.estops
         self.started, self.started_at, self.started_estops = here, run.clock.now(), estops
         super().initialise()
@@ -406,9 +394,6 @@ class Navigate(MotionLeaf):
             self.corridor = Corridor(run.robot)
         ranges = run.obs.ranges if run.obs is not None else ()
         path, planner = self._plan(here, ranges)
-        if path is not None:
-            path = self._keep_way(here, path, planner, ranges)
-            self.way = path
         self.planned_at = run.clock.now()
         self.aside = False
         self.closing = False  # planned afresh (after a hold, too): not the last move any more
@@ -481,52 +466,6 @@ class Navigate(MotionLeaf):
                 # else it would start straight at someone the IR sees close by
         assert first is not None  # there is always the map's own, or the one round people
         return None, first
-
-    def _keep_way(
-        self,
-        here: tuple[float, float],
-        path: list[tuple[float, float]],
-        planner: PathPlanner,
-        ranges: Any,
-    ) -> list[tuple[float, float]]:
-        """``path`` -- or, planned round people, the way the leg's last plan took, if that
-        way still starts clear and is at most ``KEEP_M`` longer: a path (by ``planner``)
-        through the point ``KEEP_AHEAD_M`` further along the last plan from where the robot
-        is, to that plan's goal. Among walkers every hold and e-stop ends in a new plan
-        round the people seen then, and the shortest way round flips from one side to the
-        other (generated crowded lounge 29: a way round by x 3, then by x 7.75, then ...
-        until ``no progress for 90 s``); a person-waiter keeps to the way they chose unless
-        it closes or becomes much worse (``docs/navigation.md#keeping-to-a-way-round``)."""
-        old = self.way
-        if old is None or planner is self.planner_static() or len(old) < 2:
-            return path
-        from shapely.geometry import LineString, Point
-
-        from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
-        from waiterbt.nav.planner import path_length
-
-        line = LineString(old)
-        along = line.project(Point(here)) + KEEP_AHEAD_M
-        if along >= line.length:
-            return path  # the last plan's end is near: nothing to keep
-        p = line.interpolate(along)
-        via = (float(p.x), float(p.y))
-        if LineString(path).distance(Point(via)) < PERSON_RADIUS_KEEP_M:
-            return path  # the shortest way now goes that way too
-        goal = old[-1]
-        if not planner.is_free(via) or not planner.is_free(goal):
-            return path
-        first = planner.plan(here, via)
-        second = planner.plan(via, goal) if first is not None else None
-        if first is None or second is None:
-            return path  # that way is closed now
-        kept = first + second[1:]
-        if path_length(kept) > path_length(path) + KEEP_M:
-            return path  # ... or much longer than the shortest now
-        if not first_leg_clear(self.corridor, ranges, kept, CLEAR_START_M):
-            return path
-        self.run.emit(f"navigate: keeping to the way round to {self._label()}")
-        return kept
 
     def _step_aside(self, why: str) -> bool:
         """Start a step aside (up to 0.3 m the clearest way, ``escape_path``) if there is
