@@ -695,6 +695,12 @@ class PathFollower:
             self.phase, self.asked, self.landing = "brake", math.hypot(cvx, cvy), None
         if self.phase in ("cruise", "brake"):  # not in a turn: its blend is one change
             self._cap(engine, top)
+        elif self.phase == "corner" and top < self.asked - 1e-9:
+            # the cap fell inside a turn's blend: end the blend along the new leg at the cap
+            # (a blend left to run on at the corner's speed e-stopped for a guest the cap had
+            # said stop for 1.4 s: docs/navigation.md#slowing-down-before-people)
+            self.asked = top
+            engine.velocity(top * self.heading[0], top * self.heading[1])
         last = self.leg == len(self.path) - 2
         if self.phase == "start":
             if len(self.path) < 2:
