@@ -16,8 +16,6 @@ from waiterbt.nodes.base import MotionLeaf
 from waiterbt.world.places import NavMap
 
 if TYPE_CHECKING:
-    from collections.abc import Iterator
-
     from waiterbt.nav.planner import PathPlanner
 
 #: a guest someone else stands in front of is left alone this long (s)
@@ -447,69 +445,37 @@ class SeekGuest(MotionLeaf):
         return Status.RUNNING
 
     def _roam_path(self) -> list[tuple[float, float]] | None:
-        """A path to the nearest guest remembered, else to the free cell seen least recently
-        (less 20 s per metre away), whose first leg is clear: planned first round the people
-        the IR sees now (:meth:`_planners`), then by the map alone; tries the best few of
-        each, else steps aside (:func:`~waiterbt.nav.people.escape_path`)."""
+        """A path to the free cell seen least recently (less 20 s per metre away) whose first
+        leg is clear; tries the best few, else steps aside
+        (:func:`~waiterbt.nav.people.escape_path`)."""
         run = self.run
-        static = self.planner
-        assert static is not None
-        from waiterbt.nav.people import CLEAR_START_M, escape_path, first_leg_clear
+        planner = self.planner
+        assert planner is not None
+        from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
 
         ranges = run.obs.ranges if run.obs is not None else ()
         here = self.nav_map.to_map(run.pose())
         self.roam_sighting = None
-        for planner in self._planners(here, ranges):
-            for s in sorted(self.sightings, key=lambda s: math.dist(s[:2], here))[:_TRIES]:
-                goal = planner.nearest_free((s[0], s[1]))
+        for s in sorted(self.sightings, key=lambda s: math.dist(s[:2], here))[:_TRIES]:
+            goal = planner.nearest_free((s[0], s[1]))
+            path = planner.plan(here, goal)
+            if path is not None and first_leg_clear(self._corridor(), ranges, path, CLEAR_START_M):
+                self.roam_cell, self.roam_sighting, self.roam_estops = None, s, run.counters.estops
+                return path
+        if len(self.cells):
+            dist = np.sqrt(((self.cells - np.asarray(here)) ** 2).sum(axis=1))
+            unseen = np.minimum(run.clock.now() - self.seen, 1e6)
+            score = np.where(dist >= 1.5, unseen - SECONDS_PER_M * dist, -math.inf)
+            for i in np.argsort(-score, kind="stable")[:_TRIES]:
+                if score[i] == -math.inf:
+                    break
+                goal = (float(self.cells[i, 0]), float(self.cells[i, 1]))
                 path = planner.plan(here, goal)
                 if path is not None and first_leg_clear(
                     self._corridor(), ranges, path, CLEAR_START_M
                 ):
-                    self.roam_cell, self.roam_sighting = None, s
-                    self.roam_estops = run.counters.estops
+                    self.roam_cell, self.roam_estops = int(i), run.counters.estops
                     return path
-            if len(self.cells):
-                dist = np.sqrt(((self.cells - np.asarray(here)) ** 2).sum(axis=1))
-                unseen = np.minimum(run.clock.now() - self.seen, 1e6)
-                score = np.where(dist >= 1.5, unseen - SECONDS_PER_M * dist, -math.inf)
-                for i in np.argsort(-score, kind="stable")[:_TRIES]:
-                    if score[i] == -math.inf:
-                        break
-                    goal = (float(self.cells[i, 0]), float(self.cells[i, 1]))
-                    path = planner.plan(here, goal)
-                    if path is not None and first_leg_clear(
-                        self._corridor(), ranges, path, CLEAR_START_M
-                    ):
-                        self.roam_cell, self.roam_estops = int(i), run.counters.estops
-                        return path
-        return escape_path(self._corridor(), static, ranges, here)
+        from waiterbt.nav.people import escape_path
 
-    def _planners(self, here: tuple[float, float], ranges: Any) -> Iterator[PathPlanner]:
-        """The roam's planners, in turn: while the IR sees people (every echo the map does not
-        explain, guests served and left alone included: the roam passes them), one round
-        them -- a ``PERSON_RADIUS_M`` disc at each echo, as ``navigate`` plans round people
-        -- so a roaming path does not run along a guest beside it, whom the cones see on the
-        path only when the robot is within the guard's range (``docs/navigation.md``,
-        "The roam keeps off the people it sees"); then the map's own (as before)."""
-        from waiterbt.nav.people import PERSON_RADIUS_M, unexplained_echoes
-        from waiterbt.nav.planner import PathPlanner
-
-        static = self.planner
-        assert static is not None
-        people = (
-            unexplained_echoes(
-                self.outlines,
-                here,
-                ranges,
-                self._bearings,
-                self.run.robot.radius_m,
-                self.explained_m,
-            )
-            if len(ranges)
-            else []
-        )
-        if people:
-            discs = [(p, PERSON_RADIUS_M) for p in people]
-            yield PathPlanner(self.nav_map.world, static.inflate_m, discs)
-        yield static
+        return escape_path(self._corridor(), planner, ranges, here)
