@@ -160,8 +160,10 @@ def test_no_progress_towards_the_goal_fails_with_its_reason_instead_of_freezing(
     # looked for again while held (docs/navigation.md) it fails `blocked for 20 s` on its own,
     # and restaurant 8 was one; with the plan that passes people closer
     # (docs/navigation.md#close-past-people) restaurant 8 gets home, and restaurant 36 is
-    # one: without the watch it is still going, no nearer home, when 400 s run out; with it
-    # the leg fails with the reason once the way left has not shrunk by 0.5 m for 90 s
+    # one; with the speed cap held inside a turn's blend (docs/navigation.md#slowing-down-
+    # before-people) restaurant 36 gets home, and restaurant 44 is one: without the watch it
+    # is still going when 400 s run out; with it the leg fails with the reason once the way
+    # left has not shrunk by 0.5 m for 90 s
     sys.path.insert(0, str(ROOT / "bench"))
     import navigate_rooms
 
@@ -173,10 +175,10 @@ def test_no_progress_towards_the_goal_fails_with_its_reason_instead_of_freezing(
         monkeypatch.setattr(navigate, "PROGRESS_S", watch)
         events = _Events()
         with tempfile.TemporaryDirectory() as tmp:
-            text, kind, _ = navigate_rooms.route(36, "crowded", Path(tmp))
+            text, kind, _ = navigate_rooms.route(44, "crowded", Path(tmp))
             assert kind == "restaurant"
             summary = waiterbt.run_mission(
-                waiterbt.load_mission(text), seed=36, duration=400.0, recorders=[events]
+                waiterbt.load_mission(text), seed=44, duration=400.0, recorders=[events]
             ).as_dict()
         return summary, events.events
 
