@@ -379,3 +379,66 @@ def test_the_next_leg_to_a_table_heads_for_the_side_it_took_its_drinks_at(run, t
     # it took them where the first trip did: within 0.2 m (odometry) of that hand-over
     first, second = (min(rows, key=lambda r, h=h: abs(r[0] - h))[2:] for h in (handed1, handed2))
     assert math.dist(first, second) < 0.2
+
+
+# the bar between two near tables, a far one in the corner; the robot by the bar
+BAR_FIRST = """\
+room: {width: 8, height: 5}
+robot: {start: [4, 3.9]}
+objects:
+  - box: {name: bar, at: [4, 4.7], size: [2, 0.6]}
+  - table: {name: t1, at: [2.3, 3.2], radius: 0.4}
+  - table: {name: t2, at: [7.0, 0.8], radius: 0.4}
+  - table: {name: t3, at: [5.7, 3.2], radius: 0.4}
+orders:
+  - {at: 1 s, table: t1, drinks: 1}
+  - {at: 1 s, table: t2, drinks: 1}
+  - {at: 5 s, table: t3, drinks: 1}
+"""
+
+BAR_FIRST_MISSION = """\
+mission: t
+duration: 150
+limits: {{speed: 0.3, accel: 0.3, jerk: 0.5}}
+robot: {robot}
+world: room.yaml
+tree:
+  repeat:
+    child:
+      sequence:
+        - navigate: {{to: bar}}
+        - next_orders: {{wait_for: 30 s}}
+        - load: {{seconds_per_glass: 2 s}}
+        - deliver: {{seconds_per_glass: 1 s{extra}}}
+"""
+
+
+@pytest.mark.parametrize("back", [True, False])
+def test_an_order_placed_during_a_trip_is_fetched_when_going_back_first_pays(run, tmp_path, back):
+    # the trip takes t1 (near the bar) then t2 (far); t3's order (by the bar) comes in on
+    # the way to t1. Finishing the trip first would make it wait for the drive to t2 and
+    # back; after t1's hand-over the robot goes back to the bar, takes t3's order and
+    # delivers t3 then t2 (before, and with back_for_orders: false: t2, bar, t3)
+    (tmp_path / "room.yaml").write_text(BAR_FIRST)
+    path = tmp_path / "m.yaml"
+    extra = "" if back else ", back_for_orders: false"
+    path.write_text(BAR_FIRST_MISSION.format(robot=ROBOT, extra=extra))
+    ran = run(str(path), seed=1)
+    s = ran.summary
+    assert s["collisions"] == 0 and not s["spilled"] and s["delivered_glasses_in_margin"]
+    every = [x for e in ran.trace["event"] if isinstance(e, str) for x in e.split(";")]
+    handed = {table: (at, h) for at, table, _, h in s["order_log"]}
+    assert all(h is not None for _, h in handed.values())
+    delivered = [e.split(" to ")[1] for e in every if e.startswith("delivered ")]
+    total = sum(h - at for at, h in handed.values())
+    if not back:
+        assert delivered == ["t1", "t2", "t3"]
+        assert not any("back to the bar" in e for e in every)
+        assert total > 55.0
+        return
+    assert delivered == ["t1", "t3", "t2"]
+    assert sum(e.startswith("deliver: back to the bar for 1 waiting (t3) before t2") for e in every)
+    # t3's drinks come 21.6 s sooner (11.7 s from the order against 33.25 s), t2's 6.4 s later
+    # (26.75 s against 20.4 s): the three orders' order-to-table times sum to 44.7 s, not 59.9
+    assert handed["t3"][1] - handed["t3"][0] < 15.0
+    assert total < 50.0

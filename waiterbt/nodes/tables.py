@@ -52,6 +52,9 @@ PREFER_EXTRA_M = 2.0
 ORDERS_KEY = "orders"
 DONE_KEY = "orders_done"
 TABLES_KEY = "orders_max_tables"
+LOAD_KEY = "orders_load_s_per_glass"
+#: the load's time per glass ``deliver`` assumes when no ``load`` has said (s)
+LOAD_S_PER_GLASS = 6.0
 
 
 # --- the stop order -------------------------------------------------------------------------------
@@ -152,6 +155,80 @@ def travel_time_s(length_m: float, speed: float, accel: float, jerk: float) -> f
         return 0.0
     ramp = speed / accel + accel / jerk
     return length_m / speed + ramp
+
+
+def tour(
+    times: Sequence[Sequence[float]],
+    start: int,
+    stops: Sequence[int],
+    weights: Sequence[float],
+    service_s: Sequence[float],
+) -> tuple[float, float, int]:
+    """The best tour (:func:`stop_order`) from point ``start`` over the points ``stops`` of
+    ``times``, ``weights[k]`` and ``service_s[k]`` those of ``stops[k]``: (its
+    :func:`latency`, the time of its last hand-over, its last point; ``start`` when empty)."""
+    if not stops:
+        return 0.0, 0.0, start
+    points = [start, *stops]
+    sub = [[times[a][b] for b in points] for a in points]
+    order = stop_order(sub, weights, service_s)
+    t, here, total = 0.0, 0, 0.0
+    for k in order:
+        t += sub[here][k + 1] + service_s[k]
+        total += weights[k] * t
+        here = k + 1
+    return total, t, points[here]
+
+
+def back_first_gain(
+    times: Sequence[Sequence[float]],
+    on_tray: Sequence[float],
+    waiting: Sequence[float],
+    service_tray_s: Sequence[float],
+    service_waiting_s: Sequence[float],
+    load_s: float,
+) -> float:
+    """How much sooner, summed over the orders, the drinks reach their tables when the robot
+    goes back to the bar now to load the waiting orders, and then takes them with the trip's
+    remaining ones (the bar as the next stop), than when it finishes the trip first and takes
+    the waiting orders on the next (s; > 0: going back first pays).
+
+    ``times[i][j]``: travel times between point 0 (where the robot is), 1 (the bar) and
+    ``k + 2`` (table ``k``); ``on_tray[k]``, ``waiting[k]``: the orders for table ``k`` still
+    on the tray, and waiting at the bar; ``service_*_s[k]``: their hand-over times; ``load_s``:
+    filling the waiting orders' glasses. Both plans are costed as ``deliver`` orders a trip
+    (:func:`stop_order`), what the orders had already waited left out (no plan changes it)."""
+    n = len(on_tray)
+    tray = [k for k in range(n) if on_tray[k] > 0]
+    wait = [k for k in range(n) if waiting[k] > 0]
+    # finish the trip, back to the bar, load, then the waiting orders' trip
+    cost_tray, end_s, last = tour(
+        times,
+        0,
+        [k + 2 for k in tray],
+        [on_tray[k] for k in tray],
+        [service_tray_s[k] for k in tray],
+    )
+    at_bar_s = end_s + times[last][1] + load_s
+    cost_wait, _, _ = tour(
+        times,
+        1,
+        [k + 2 for k in wait],
+        [waiting[k] for k in wait],
+        [service_waiting_s[k] for k in wait],
+    )
+    finish_first = cost_tray + sum(waiting) * at_bar_s + cost_wait
+    # the bar first: load, then every order, one table one stop
+    both = [k for k in range(n) if on_tray[k] + waiting[k] > 0]
+    cost_both, _, _ = tour(
+        times,
+        1,
+        [k + 2 for k in both],
+        [on_tray[k] + waiting[k] for k in both],
+        [service_tray_s[k] + service_waiting_s[k] for k in both],
+    )
+    back_first = (sum(on_tray) + sum(waiting)) * (times[0][1] + load_s) + cost_both
+    return finish_first - back_first
 
 
 # --- the nodes ----------------------------------------------------------------------------------
@@ -293,6 +370,7 @@ class Load(Leaf):
         self.blackboard.register_key(ORDERS_KEY, access=Access.WRITE)
         self.blackboard.register_key(DONE_KEY, access=Access.READ)
         self.blackboard.register_key(TABLES_KEY, access=Access.READ)
+        self.blackboard.register_key(LOAD_KEY, access=Access.WRITE)
         self.book = None
 
     def _orders(self) -> tuple[Order, ...]:
@@ -302,6 +380,7 @@ class Load(Leaf):
     def initialise(self) -> None:
         run = self.run
         run.engine.stop("smooth")
+        self.blackboard.set(LOAD_KEY, self.seconds_per_glass)  # for deliver's bar-first cost
         self.need = sum(o.drinks for o in self._orders())
         have = glasses_on_tray(run) or 0
         self.missing = max(self.need - have, 0)
@@ -375,7 +454,13 @@ class Deliver(Leaf):
     ``seconds_per_glass`` for each of the table's glasses, then emits ``hand over N to
     TABLE``: the glasses leave the tray (in the simulator: when the robot's rim is within
     0.6 m of the table). An order whose glasses left the tray joins ``orders_done`` and
-    leaves ``orders``.
+    leaves ``orders``. With ``back_for_orders`` (the default), after a hand-over with stops
+    still to visit, when orders are waiting that fit on the tray, it compares finishing the
+    trip first against the bar as the next stop -- back now, their glasses filled, then
+    every order in the best stop order -- by the sum of the orders' order-to-table times on
+    the same estimates (:func:`back_first_gain`), and when going back pays it ends the trip
+    there (SUCCESS): the trip's other orders keep their glasses on the tray and are waiting
+    again, the oldest, for the next trip (``next_orders``; ``docs/serving.md#the-bar-as-a-stop``).
 
     Commands: what ``navigate`` commands on the way (velocity intents along the path, a final
     stop on the goal), and a smooth stop at each table while the glasses are taken.
@@ -393,6 +478,14 @@ class Deliver(Leaf):
         Param(
             "tries", "int", None, 3, "navigate to a table at most this many times", min=1, max=20
         ),
+        Param(
+            "back_for_orders",
+            "bool",
+            None,
+            True,
+            "after a hand-over, back to the bar first when orders wait and that gets drinks"
+            " to tables sooner",
+        ),
         _NAV["gap"],
         _NAV["clearance"],
         _NAV["corner_cut"],
@@ -406,6 +499,7 @@ class Deliver(Leaf):
         name: str,
         seconds_per_glass: float,
         tries: int,
+        back_for_orders: bool,
         gap: float,
         clearance: float,
         corner_cut: float,
@@ -415,6 +509,8 @@ class Deliver(Leaf):
         super().__init__(name)
         self.seconds_per_glass = seconds_per_glass
         self.tries = tries
+        self.back_for_orders = back_for_orders
+        self.book: OrderBook | None = None
         self.tried: dict[str, int] = {}  # table -> legs to it started on this trip
         self.nav_params: dict[str, Any] = {
             "side": "nearest",
@@ -442,8 +538,11 @@ class Deliver(Leaf):
         super().setup(**kwargs)
         self.blackboard.register_key(ORDERS_KEY, access=Access.WRITE)
         self.blackboard.register_key(DONE_KEY, access=Access.WRITE)
+        self.blackboard.register_key(TABLES_KEY, access=Access.READ)
+        self.blackboard.register_key(LOAD_KEY, access=Access.READ)
         self.setup_kwargs = kwargs
         self.shared = None
+        self.book = None
         self.spots = {}
 
     def _navigate(self, table: str) -> Navigate:
@@ -476,19 +575,21 @@ class Deliver(Leaf):
         self.run.emit("deliver: " + " then ".join(t for t, _ in self.stops))
         self._go()
 
-    def _plan(self, tables: list[str], by_table: dict[str, list[Order]]) -> tuple[int, ...]:
-        """The stop order, on travel times between the goals beside the tables."""
+    def _times(self, places: Sequence[str]) -> list[list[float]]:
+        """Travel times (s) between where the robot is (point 0) and the goals beside
+        ``places`` (point ``k + 1``; a table's remembered side first), on the map's shortest
+        paths at the mission's limits; none is needed back to where the robot is."""
         from waiterbt.nav.goals import goal_candidates
         from waiterbt.nav.planner import path_length
 
         run = self.run
-        probe = self._navigate(tables[0])
+        probe = self._navigate(places[0])
         planner = probe.planner_static()
         nav_map = probe.nav_map
         here = nav_map.to_map(run.pose())
         points = [here]
         gap = self.nav_params["gap"]
-        for t in tables:
+        for t in places:
             spot = self._spot(t, here, probe)
             goals = goal_candidates(nav_map, planner, t, "nearest", spot or here, gap, run.robot)
             points.append(goals[0] if goals else here)  # no free spot now: navigate will say
@@ -500,6 +601,11 @@ class Deliver(Leaf):
                     path = planner.plan(a, b)
                     length = path_length(path) if path is not None else 2 * math.dist(a, b)
                     times[i][j] = travel_time_s(length, limits.speed, limits.accel, limits.jerk)
+        return times
+
+    def _plan(self, tables: list[str], by_table: dict[str, list[Order]]) -> tuple[int, ...]:
+        """The stop order, on travel times between the goals beside the tables."""
+        times = self._times(tables)
         weights = [float(len(by_table[t])) for t in tables]
         service = [self.seconds_per_glass * sum(o.drinks for o in by_table[t]) for t in tables]
         return stop_order(times, weights, service)
@@ -536,6 +642,50 @@ class Deliver(Leaf):
             path = planner.plan(here, goals[0]) if goals else None
             lengths.append(path_length(path) if path is not None else math.inf)
         return spot if lengths[0] <= lengths[1] + PREFER_EXTRA_M else None
+
+    def _back_first(self) -> bool:
+        """After a hand-over with stops still to visit: do the orders waiting at the bar that
+        fit on the tray get their drinks sooner, summed with the trip's remaining orders, if
+        the robot goes back to load them now (:func:`back_first_gain`)? Emits the decision
+        when it is yes."""
+        run = self.run
+        if self.book is None:
+            self.book = order_book(run)
+        bb = self.blackboard
+        if self.book is None or run.robot.tray.glasses is None:
+            return False
+        done = bb.get(DONE_KEY) if bb.exists(DONE_KEY) else frozenset()
+        trip = [o for _, orders in self.stops[self.at_stop + 1 :] for o in orders]
+        ids = {o.id for o in trip}
+        waiting = [
+            o for o in self.book.placed(run.clock.now()) if o.id not in done and o.id not in ids
+        ]
+        if not waiting:
+            return False
+        max_tables = bb.get(TABLES_KEY) if bb.exists(TABLES_KEY) else 24
+        new = take_orders(waiting, run.robot.tray.glasses, max_tables, trip)
+        if not new:
+            return False
+        tables = list(dict.fromkeys([o.table for o in trip] + [o.table for o in new]))
+        times = self._times(["bar", *tables])
+        per_glass = self.seconds_per_glass
+        load_s = bb.get(LOAD_KEY) if bb.exists(LOAD_KEY) else LOAD_S_PER_GLASS
+        gain = back_first_gain(
+            times,
+            [float(sum(o.table == t for o in trip)) for t in tables],
+            [float(sum(o.table == t for o in new)) for t in tables],
+            [per_glass * sum(o.drinks for o in trip if o.table == t) for t in tables],
+            [per_glass * sum(o.drinks for o in new if o.table == t) for t in tables],
+            load_s * max(sum(o.drinks for o in trip + new) - (glasses_on_tray(run) or 0), 0),
+        )
+        if gain <= 0.0:
+            return False
+        run.emit(
+            f"deliver: back to the bar for {len(new)} waiting "
+            f"({', '.join(dict.fromkeys(o.table for o in new))}) before "
+            f"{', '.join(t for t, _ in self.stops[self.at_stop + 1 :])} ({gain:.0f} s sooner)"
+        )
+        return True
 
     def _defer(self) -> bool:
         """Put the current stop, whose leg failed, after the other stops still to visit
@@ -605,6 +755,10 @@ class Deliver(Leaf):
             self.blackboard.set(DONE_KEY, frozenset(done) | {o.id for o in orders})
             left = [o for o in self.blackboard.get(ORDERS_KEY) if o not in orders]
             self.blackboard.set(ORDERS_KEY, tuple(left))
+            if self.back_for_orders and self.at_stop < len(self.stops) - 1 and self._back_first():
+                # the trip's other orders keep their glasses and are waiting again: the
+                # oldest, they go on the next trip with the waiting ones (next_orders)
+                return Status.FAILURE if self.failed else Status.SUCCESS
         else:
             run.emit(f"deliver: {table} did not take its drinks")
             self.failed = True
