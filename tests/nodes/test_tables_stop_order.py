@@ -8,7 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from waiterbt.nodes.tables import latency, stop_order, take_orders
+from waiterbt.nodes.tables import back_first_gain, latency, stop_order, take_orders
 from waiterbt.world.orders import Order
 
 
@@ -79,3 +79,37 @@ def test_next_orders_takes_the_oldest_that_fit_on_the_tray():
     assert [o.id for o in take_orders(orders, 6, 1)] == ["0.1"]
     assert [o.id for o in take_orders(orders, None, 6)] == ["0.1", "0.0", "0.2", "0.3"]
     assert take_orders([], 6, 6) == []
+
+
+# points: 0 where the robot is, 1 the bar, 2 table A (an order still on the tray), 3 table B
+# (an order waiting at the bar); 3 s a hand-over, 6 s to fill B's glass
+FAR_A = [  # A far from here and the bar, B by the bar
+    [0, 5, 20, 25],
+    [0, 0, 25, 5],
+    [0, 25, 0, 28],
+    [0, 5, 28, 0],
+]
+NEAR_A = [  # A next to the robot
+    [0, 5, 2, 9],
+    [0, 0, 5, 5],
+    [0, 5, 0, 8],
+    [0, 5, 8, 0],
+]
+
+
+@pytest.mark.parametrize(("times", "gain"), [(FAR_A, 16.0), (NEAR_A, -20.0)])
+def test_going_back_to_the_bar_first_is_costed_as_two_trips_against_one(times, gain):
+    # FAR_A, finishing first: A at 20 + 3 = 23 s, the bar at 48 s, loaded at 54 s, B at 62 s:
+    # 85 s; the bar first: loaded at 5 + 6 = 11 s, B at 19 s, A at 19 + 28 + 3 = 50 s: 69 s.
+    # NEAR_A: finishing first A at 5 s, B at 24 s (29 s); the bar first 19 + 30 = 49 s
+    got = back_first_gain(times, [1.0, 0.0], [0.0, 1.0], [3.0, 0.0], [0.0, 3.0], 6.0)
+    assert got == pytest.approx(gain)
+
+
+def test_the_bar_first_serves_a_table_with_orders_on_the_tray_and_waiting_in_one_stop():
+    # A has one order on the tray and one waiting: going back serves both at one stop
+    times = [[0, 5, 20], [0, 0, 25], [0, 25, 0]]
+    # finishing first: A at 23 s; back at 48 s, loaded at 54 s, A again at 82 s: 105 s.
+    # the bar first: loaded at 11 s, A at 11 + 25 + 6 = 42 s for both orders: 84 s
+    got = back_first_gain(times, [1.0], [1.0], [3.0], [3.0], 6.0)
+    assert got == pytest.approx(105.0 - 84.0)
