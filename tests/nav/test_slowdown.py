@@ -160,8 +160,9 @@ def test_no_progress_towards_the_goal_fails_with_its_reason_instead_of_freezing(
     # looked for again while held (docs/navigation.md) it fails `blocked for 20 s` on its own,
     # and restaurant 8 was one; with the plan that passes people closer
     # (docs/navigation.md#close-past-people) restaurant 8 gets home, and restaurant 36 is
-    # one; with the speed cap held inside a turn's blend (docs/navigation.md#slowing-down-
-    # before-people) restaurant 36 gets home, and restaurant 44 is one: without the watch it
+    # one; with the speed cap held inside a turn's blend
+    # (docs/navigation.md#slowing-down-before-people) restaurant 36 gets home, and
+    # restaurant 44 is one: without the watch it
     # is still going when 400 s run out; with it the leg fails with the reason once the way
     # left has not shrunk by 0.5 m for 90 s
     sys.path.insert(0, str(ROOT / "bench"))
