@@ -172,12 +172,9 @@ def tour(
     points = [start, *stops]
     sub = [[times[a][b] for b in points] for a in points]
     order = stop_order(sub, weights, service_s)
-    t, here, total = 0.0, 0, 0.0
-    for k in order:
-        t += sub[here][k + 1] + service_s[k]
-        total += weights[k] * t
-        here = k + 1
-    return total, t, points[here]
+    visits = [k + 1 for k in order]
+    end_s = sum(sub[a][b] + service_s[b - 1] for a, b in zip([0, *visits], visits))
+    return latency(order, sub, weights, service_s), end_s, points[visits[-1]]
 
 
 def back_first_gain(
@@ -328,6 +325,19 @@ def take_orders(
     return out
 
 
+def joining_orders(bb: Any, book: OrderBook, run: Any, trip: Sequence[Order]) -> list[Order]:
+    """The orders placed by now, not done and not on ``trip``, that fit on the tray with it
+    (:func:`take_orders`, oldest first, within the trip's ``max_tables``): what ``load``
+    lets join a trip, and what ``deliver`` weighs going back to the bar for."""
+    done = bb.get(DONE_KEY) if bb.exists(DONE_KEY) else frozenset()
+    ids = {o.id for o in trip}
+    waiting = [o for o in book.placed(run.clock.now()) if o.id not in done and o.id not in ids]
+    if not waiting:
+        return []
+    max_tables = bb.get(TABLES_KEY) if bb.exists(TABLES_KEY) else 24
+    return take_orders(waiting, run.robot.tray.glasses, max_tables, trip)
+
+
 class Load(Leaf):
     """At the bar, the bar staff fill the glasses the trip's orders need.
 
@@ -397,13 +407,7 @@ class Load(Leaf):
             return 0
         bb = self.blackboard
         trip = self._orders()
-        done = bb.get(DONE_KEY) if bb.exists(DONE_KEY) else frozenset()
-        ids = {o.id for o in trip}
-        waiting = [
-            o for o in self.book.placed(run.clock.now()) if o.id not in done and o.id not in ids
-        ]
-        max_tables = bb.get(TABLES_KEY) if bb.exists(TABLES_KEY) else 24
-        new = take_orders(waiting, run.robot.tray.glasses, max_tables, trip)
+        new = joining_orders(bb, self.book, run, trip)
         if not new:
             return 0
         trip += tuple(new)
@@ -654,16 +658,8 @@ class Deliver(Leaf):
         bb = self.blackboard
         if self.book is None or run.robot.tray.glasses is None:
             return False
-        done = bb.get(DONE_KEY) if bb.exists(DONE_KEY) else frozenset()
         trip = [o for _, orders in self.stops[self.at_stop + 1 :] for o in orders]
-        ids = {o.id for o in trip}
-        waiting = [
-            o for o in self.book.placed(run.clock.now()) if o.id not in done and o.id not in ids
-        ]
-        if not waiting:
-            return False
-        max_tables = bb.get(TABLES_KEY) if bb.exists(TABLES_KEY) else 24
-        new = take_orders(waiting, run.robot.tray.glasses, max_tables, trip)
+        new = joining_orders(bb, self.book, run, trip)
         if not new:
             return False
         tables = list(dict.fromkeys([o.table for o in trip] + [o.table for o in new]))

@@ -36,8 +36,6 @@ from typing import Any
 Handler = Callable[[int, FrameType | None], Any] | int | None
 #: the signals a run defers
 SIGNALS = (signal.SIGINT, signal.SIGTERM)
-#: the signal count at which the stop after an interrupt is cut short
-CUT_STOP = 2
 #: the signal count at which ``KeyboardInterrupt`` is raised at once
 AT_ONCE = 3
 
@@ -60,11 +58,6 @@ class Interrupts:
         """At a tick boundary: raise ``KeyboardInterrupt`` if an interrupt came."""
         if self.count:
             raise KeyboardInterrupt
-
-    @property
-    def cut_stop(self) -> bool:
-        """Whether a second interrupt asks to cut the stop short."""
-        return self.count >= CUT_STOP
 
 
 def _takes_over(signum: int, handler: Handler) -> bool:
