@@ -19,7 +19,7 @@ PACKAGE_DIR = Path(__file__).resolve().parent.parent / "waiterbt"
 # modules) of waiterbt that belong to it. "top" holds waiterbt/__init__.py and the entry
 # points, which may import anything.
 LAYERS: list[tuple[str, ...]] = [
-    ("core",),
+    ("core", "kernel"),
     ("robot",),
     ("motion",),
     ("bt",),

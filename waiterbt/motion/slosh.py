@@ -24,6 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from waiterbt.kernel import KERNEL
 from waiterbt.motion.lti import foh, zoh
 
 if TYPE_CHECKING:
@@ -136,14 +137,36 @@ def simulate_slosh(t: np.ndarray, ax: np.ndarray, ay: np.ndarray, glass: Glass) 
         g1 = np.array([m[2][:, 0] for m in maps])
         u0 = g0[:, :, None] * acc[:-1, None, :]
         u1 = g1[:, :, None] * acc[1:, None, :]
-        x = np.zeros((2, 2))  # rows: eta, eta'; columns: axes x, y
-        rows = []
-        for (phi, _, _), a, b in zip(maps, u0, u1):
-            x = phi @ x + a + b
-            rows.append(x[0])
-        eta[1:] = rows
+        # Phi x summed in a fixed order, separately rounded (no BLAS ``@``), so the compiled
+        # trace (waiterbt.kernel) gives the same bits: entry (i, j) of the new state is
+        # ((phi[i,0] x[0,j] + phi[i,1] x[1,j]) + u0[i,j]) + u1[i,j]
+        if KERNEL is not None:
+            phis = np.array([m[0] for m in maps])
+            eta[1:] = KERNEL.slosh_trace(phis, u0, u1)
+        else:
+            eta[1:] = _trace(maps, u0.tolist(), u1.tolist())
     rise = eta - glass.static_gain * acc
     return np.hypot(rise[:, 0], rise[:, 1])
+
+
+def _trace(maps: list, u0: list, u1: list) -> list:
+    """The modal state's first row after each step, in plain floats (2 x 2 state)."""
+    phis: dict[int, tuple[float, float, float, float]] = {}
+    x00 = x01 = x10 = x11 = 0.0  # rows: eta, eta'; columns: axes x, y
+    rows = []
+    for (phi, _, _), (a0, a1), (b0, b1) in zip(maps, u0, u1):
+        p = phis.get(id(phi))
+        if p is None:
+            p = phis[id(phi)] = tuple(phi.ravel().tolist())
+        p00, p01, p10, p11 = p
+        x00, x01, x10, x11 = (
+            ((p00 * x00 + p01 * x10) + a0[0]) + b0[0],
+            ((p00 * x01 + p01 * x11) + a0[1]) + b0[1],
+            ((p10 * x00 + p11 * x10) + a1[0]) + b1[0],
+            ((p10 * x01 + p11 * x11) + a1[1]) + b1[1],
+        )
+        rows.append((x00, x01))
+    return rows
 
 
 @dataclass
@@ -165,8 +188,10 @@ class SloshState:
         if maps is None:
             maps = self._maps[dt_s] = zoh(*self.glass.modal_system(), dt_s)
         phi, gamma = maps
-        acc = np.array([[ax, ay]])
-        self.state = phi @ self.state + gamma @ acc
+        # Phi x + Gamma a in the fixed order of simulate_slosh (no BLAS ``@``)
+        acc = np.array([ax, ay])
+        x = self.state
+        self.state = (phi[:, 0:1] * x[0] + phi[:, 1:2] * x[1]) + gamma[:, 0:1] * acc
         static = self.glass.static_gain
         self.rise_m = math.hypot(self.state[0, 0] - static * ax, self.state[0, 1] - static * ay)
         self.peak_m = max(self.peak_m, self.rise_m)

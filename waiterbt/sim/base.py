@@ -9,6 +9,10 @@ the state is ``[p, v, eta, eta']``: position, velocity and the glass's first slo
 linear with the command held over a tick, so each tick is one exact matrix step
 (:func:`waiterbt.motion.lti.zoh`), and the rise is also evaluated at sub-samples no more than
 ``sample_s`` apart to catch its peak between ticks.
+
+The step's products are summed in a fixed order, separately rounded (no BLAS ``@``), so the
+compiled step (:mod:`waiterbt.kernel`) gives the same bits: row ``i`` of the new state is
+``((m[i,0] x[0] + m[i,1] x[1]) + m[i,2] x[2]) + m[i,3] x[3] + u_term[i]``.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ import math
 
 import numpy as np
 
+from waiterbt.kernel import KERNEL, matmul
 from waiterbt.motion.kinematics import forward_matrix, inverse_matrix
 from waiterbt.motion.lti import zoh
 from waiterbt.motion.slosh import Glass
@@ -69,6 +74,7 @@ class OmniBase:
             self._rise = np.array([0.0, 0.0, 1.0, 0.0])
             self._rise_u = 0.0
         self._maps: dict[float, tuple[np.ndarray, np.ndarray, int]] = {}
+        self._columns: dict[float, list[np.ndarray]] = {}  # stack_x's columns (K, 1)
         self._u_key: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
         self._u_term = np.zeros(0)
 
@@ -95,12 +101,12 @@ class OmniBase:
         1 % to spare for the sampling of directions."""
         angles = np.linspace(0.0, 2.0 * math.pi, 3600, endpoint=False)
         dirs = np.column_stack([np.cos(angles), np.sin(angles), np.zeros_like(angles)])
-        wheels = np.abs(dirs @ self.inverse.T).max(axis=1)
+        wheels = np.abs(matmul(dirs, self.inverse.T)).max(axis=1)
         return 1.01 * self.wheel_limit / float(wheels.min())
 
     def wheel_speeds(self, vx: float, vy: float) -> np.ndarray:
         """Wheel speeds in rad/s for a body velocity (no rotation)."""
-        return self.inverse @ np.array([vx, vy, 0.0])
+        return matmul(self.inverse, np.array([[vx], [vy], [0.0]]))[:, 0]
 
     def command(self, vx: float, vy: float) -> None:
         """Set the commanded body velocity (m/s), scaled down if a wheel would exceed its
@@ -135,12 +141,13 @@ class OmniBase:
             rows_x, rows_u = [], []
             p, g = np.eye(4), np.zeros((4, 1))
             for _ in range(n):
-                p, g = phi @ p, phi @ g + gamma
-                rows_x.append(self._rise @ p)
-                rows_u.append(float(self._rise @ g[:, 0]) + self._rise_u)
+                p, g = matmul(phi, p), matmul(phi, g) + gamma
+                rows_x.append(matmul(self._rise[None, :], p)[0])
+                rows_u.append(float(matmul(self._rise[None, :], g)[0, 0]) + self._rise_u)
             stack_x = np.vstack([p, np.array(rows_x)])
             stack_u = np.concatenate([g[:, 0], rows_u])
-            maps = self._maps[dt_s] = (stack_x, stack_u, n)
+            maps = self._maps[dt_s] = (np.ascontiguousarray(stack_x), stack_u, n)
+            self._columns[dt_s] = [stack_x[:, i : i + 1].copy() for i in range(4)]
         return maps
 
     def advance(self, dt_s: float) -> float:
@@ -151,11 +158,17 @@ class OmniBase:
         if key[0] is not self._u_key[0] or key[1] is not self._u_key[1]:
             self._u_key = key
             self._u_term = stack_u[:, None] * self.u
-        out = stack_x @ self.x + self._u_term
+        if KERNEL is not None:
+            out, peak2, last2 = KERNEL.base_step(stack_x, self.x, self._u_term)
+        else:
+            m0, m1, m2, m3 = self._columns[dt_s]
+            x = self.x
+            out = (((m0 * x[0] + m1 * x[1]) + m2 * x[2]) + m3 * x[3]) + self._u_term
+            rise = out[4:]
+            rise2 = (rise[:, 0] * rise[:, 0] + rise[:, 1] * rise[:, 1]).tolist()
+            peak2, last2 = max(rise2), rise2[-1]
         self.x = out[:4]
         x, y = out[0].tolist()
         self._position = (x, y)
-        rise = out[4:]
-        rise2 = np.add.reduce(rise * rise, axis=1).tolist()  # = einsum("kj,kj->k"): same sums
-        self.rise_m = math.sqrt(rise2[-1])
-        return math.sqrt(max(rise2))
+        self.rise_m = math.sqrt(last2)
+        return math.sqrt(peak2)

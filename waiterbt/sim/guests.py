@@ -74,6 +74,13 @@ _DUE_EPS_S = 1e-9  # an arrival or departure falls due this much before its time
 #: up to this many stepping guests, steps are worked out in plain floats (NumPy's per-call
 #: overhead costs more than the arithmetic); both paths give the same results
 FEW = 32
+_ADD = np.add
+
+
+def _norm2(v: np.ndarray) -> np.ndarray:
+    """``v[..., 0]**2 + v[..., 1]**2`` as two products and one sum, in that order (what
+    _step_few computes; no einsum, whose SIMD loop may fuse the multiply-add)."""
+    return v[..., 0] * v[..., 0] + v[..., 1] * v[..., 1]
 
 
 # --- the rules of a step, shared by both implementations ---------------------------------------
@@ -299,7 +306,7 @@ class Crowd:
         here = np.flatnonzero(self.present)
         rel = self.pos[here] - self._places[g]
         gap = self.radius[here] + r + _MARGIN_M
-        return not bool((np.einsum("gj,gj->g", rel, rel) < gap * gap).any())
+        return not bool((_norm2(rel) < gap * gap).any())
 
     def _new_destination(self, k: int) -> None:
         """Wanderer ``k`` picks a free place within reach, a walking speed and a pause."""
@@ -340,12 +347,12 @@ class Crowd:
             rows = self._here_rows
             if rows is None:  # every moving guest is here
                 rel = self.pos[self.moving] - np.array(robot_xy, dtype=float)
-                far = np.einsum("kj,kj->k", rel, rel) > self.fine_m * self.fine_m
+                far = _norm2(rel) > self.fine_m * self.fine_m
                 self._fine = np.flatnonzero(~far)
                 rows = self._rows
             else:  # the same for those present
                 rel = self.pos[self.moving[rows]] - np.array(robot_xy, dtype=float)
-                far = np.einsum("kj,kj->k", rel, rel) > self.fine_m * self.fine_m
+                far = _norm2(rel) > self.fine_m * self.fine_m
                 self._fine = rows[~far]
             if len(rows):
                 self._step_some(rows, np.where(far, self.lod_s, self.period_s), robot_xy, robot_r)
@@ -369,14 +376,14 @@ class Crowd:
         self.wait_s[idx] = wait
         here = self.pos[self.moving[idx]]
         to_go = self.target[idx] - here
-        dist = np.sqrt(np.einsum("kj,kj->k", to_go, to_go))
+        dist = np.sqrt(_norm2(to_go))
         arrived = dist < _ARRIVED_M
         if arrived.any():
             for k in idx[arrived]:
                 self._arrive(int(k))
             wait = self.wait_s[idx]
             to_go = self.target[idx] - here
-            dist = np.sqrt(np.einsum("kj,kj->k", to_go, to_go))
+            dist = np.sqrt(_norm2(to_go))
         walking = (wait == 0.0) & (dist >= _ARRIVED_M)
         if not walking.all():
             if not walking.any():
@@ -385,12 +392,21 @@ class Crowd:
         guests = self.moving[idx]
         others = np.concatenate([self.pos, robot[None]])  # (G + 1, 2): the robot last
         rel = here[:, None, :] - others  # (M, G + 1, 2)
-        d2 = np.einsum("kgj,kgj->kg", rel, rel)
+        d2 = _norm2(rel)
         # pull to the destination, push from anyone near (a simple social force)
         d = np.sqrt(d2)
         rsum = self._rsum[idx]
         rsum[:, -1] += robot_r
-        push = np.einsum("kg,kgj->kj", push_weight(d, rsum, ARRAYS), rel)  # own term: rel 0
+        # the push summed over everyone in order, from 0.0, as _step_few does (own term: rel
+        # 0); accumulate adds strictly left to right, no pairwise or fused sums
+        w = push_weight(d, rsum, ARRAYS)
+        push = np.stack(
+            [
+                _ADD.accumulate(w * rel[..., 0], axis=1)[:, -1] + 0.0,
+                _ADD.accumulate(w * rel[..., 1], axis=1)[:, -1] + 0.0,
+            ],
+            axis=1,
+        )
         hx, hy, norm = heading(to_go[:, 0], to_go[:, 1], dist, push[:, 0], push[:, 1], ARRAYS)
         step = step_length(self.speed[idx], dt, dist, ARRAYS)
         f = step / ARRAYS.at_least(norm, 1e-12)
@@ -413,7 +429,10 @@ class Crowd:
         self.detour_s[idx[ok]] = 0.0
         # the step turned either side, for the refused only: (turns, refused, 2)
         s = np.flatnonzero(~ok)
-        turned_options = here[s] + np.einsum("tab,kb->tka", self._rotations, move[s])
+        rot, m = self._rotations, move[s]  # rot[t] = [[c, -s], [s, c]]: _step_few's sums
+        turned_options = here[s] + (
+            rot[:, None, :, 0] * m[None, :, None, 0] + rot[:, None, :, 1] * m[None, :, None, 1]
+        )
         turned_ok = self._allowed(turned_options, others, gap2[s], d2[s], r_field[s])
         turned = turned_ok.any(axis=0)
         choice = np.argmax(turned_ok, axis=0)
@@ -557,6 +576,6 @@ class Crowd:
         ``options``. A step that brings a guest no nearer to someone is always allowed."""
         ok = self.field.many(options) > r_field
         rel = options[..., None, :] - others
-        new = np.einsum("...j,...j->...", rel, rel)
+        new = _norm2(rel)
         ok &= may_step(new, gap2, d2).all(axis=-1)
         return ok

@@ -4,6 +4,11 @@
 one pass). :class:`IRArray` is the fast path the simulator calls every tick: the robot never
 turns, so its ray directions are constant, and everything that depends only on the static
 geometry near the robot is precomputed and refreshed only after the robot has moved a while.
+
+Every sum of products here is written out, x term first: ``a[..., 0] * b[..., 0] + a[..., 1] *
+b[..., 1]``, separately rounded, never ``@``/``einsum`` (whose BLAS or SIMD loops may fuse
+multiply-adds, differently per CPU), so the compiled IR frame (:mod:`waiterbt.kernel`) gives
+the same bits (docs/benchmarks.md "Issue 27, fourth round").
 """
 
 from __future__ import annotations
@@ -12,13 +17,18 @@ import math
 
 import numpy as np
 
+from waiterbt.kernel import KERNEL
 from waiterbt.robot.profile import IRConfig
 from waiterbt.world.geometry import Scene
 
-# ufuncs' own reductions: what ndarray.min and einsum("cj,cj->c") give, less their Python
-# wrappers (a frame casts a few dozen small arrays: the calls, not the arithmetic, cost)
+# the ufunc's own reduction: what ndarray.min gives, less its Python wrapper (a frame casts a
+# few dozen small arrays: the calls, not the arithmetic, cost)
 _MIN = np.minimum.reduce
-_SUM = np.add.reduce
+
+
+def _dot2(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """``a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]``: the two-term sum in that order."""
+    return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1]
 
 
 def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
@@ -49,8 +59,8 @@ def ray_circles(
     A ray starting inside a circle hits it at 0 if it points inwards, else misses it.
     """
     m = origins[:, None, :] - centres[None, :, :]
-    bq = np.einsum("rcj,rj->rc", m, dirs)
-    q = np.einsum("rcj,rcj->rc", m, m) - radii[None, :] ** 2
+    bq = _dot2(m, dirs[:, None, :])
+    q = _dot2(m, m) - radii[None, :] ** 2
     disc = bq * bq - q
     t = -bq - np.sqrt(np.maximum(disc, 0.0))
     hit = (disc >= 0) & (t >= 0)
@@ -78,9 +88,14 @@ class IRArray:
         self.offsets = np.repeat(
             radius_m * np.column_stack([np.cos(bearings), np.sin(bearings)]), rays, axis=0
         )
-        self.off_d = np.einsum("rj,rj->r", self.offsets, self.dirs)
-        self.off_off = np.einsum("rj,rj->r", self.offsets, self.offsets)
-        self.dirs_perp = np.column_stack([self.dirs[:, 1], -self.dirs[:, 0]])  # c x d = perp @ c
+        self.off_d = _dot2(self.offsets, self.dirs)
+        self.off_off = _dot2(self.offsets, self.offsets)
+        self.dirs_perp = np.column_stack([self.dirs[:, 1], -self.dirs[:, 0]])  # c x d = perp . c
+        # columns (R, 1) of the per-ray terms, and the same as one (R, 8) table for the kernel
+        table = np.column_stack([self.dirs, self.offsets, self.off_d, self.off_off, self.dirs_perp])
+        self._rays = np.ascontiguousarray(table)
+        self._d0, self._d1, self._o0, self._o1 = (table[:, i : i + 1].copy() for i in range(4))
+        self._dp0, self._dp1 = table[:, 6:7].copy(), table[:, 7:8].copy()
         seen = ~scene.seg_black
         self._seg_a, self._seg_b = scene.seg_a[seen], scene.seg_b[seen]
         seen = ~scene.disc_black
@@ -101,8 +116,8 @@ class IRArray:
         c = np.array([x, y])
         a, b = self._seg_a, self._seg_b
         e = b - a
-        length2 = np.maximum(np.einsum("sj,sj->s", e, e), 1e-300)
-        s = np.clip(np.einsum("sj,sj->s", c - a, e) / length2, 0.0, 1.0)
+        length2 = np.maximum(_dot2(e, e), 1e-300)
+        s = np.clip(_dot2(c - a, e) / length2, 0.0, 1.0)
         near = np.hypot(*(a + s[:, None] * e - c).T) <= reach
         a, e = a[near], e[near]
         d, off = self.dirs[:, None, :], self.offsets[:, None, :]
@@ -112,44 +127,55 @@ class IRArray:
             self._tt = np.where(den != 0, (_cross(a, e)[None] - _cross(off, e[None])) * inv, np.nan)
             self._tu = (_cross(a[None], d) - _cross(off, d)) * inv
         self._inv = inv
-        self._e_perp = np.column_stack([e[:, 1], -e[:, 0]]) if len(e) else np.zeros((0, 2))
+        self._ep0, self._ep1 = e[:, 1].copy(), -e[:, 0]  # e_perp = (e1, -e0): c x e = e_perp . c
         self._nseg = len(e)
+        # the kernel's copy: tt, tu, inv as one (3, R, S) block, e_perp as (2, S)
+        self._seg = np.ascontiguousarray(np.stack([self._tt, self._tu, inv]))
+        self._ep = np.ascontiguousarray(np.stack([self._ep0, self._ep1]))
         dist = np.hypot(*(self._disc_c - c).T) - self._disc_r if len(self._disc_r) else []
         keep = np.asarray(dist) <= reach
         self._near_c, self._near_r = self._disc_c[keep], self._disc_r[keep]
         self._near_r2 = self._near_r * self._near_r
+        self._discs = np.ascontiguousarray(np.column_stack([self._near_c, self._near_r2]))
 
     def true_ranges(self, x: float, y: float, guest_c: np.ndarray, guest_r: np.ndarray):
         """Exact range of each sensor in metres (inf when nothing is within reach)."""
         at = self._cull_at
         if at is None or abs(x - at[0]) + abs(y - at[1]) > self.slack_m:
             self._cull(x, y)
-        c = np.array([x, y])
+        if len(guest_r) and guest_r is not self._guest_key:
+            # the crowd's radii: the same array every frame
+            self._guest_key = guest_r
+            self._guest_reach2 = (self.reach_m + guest_r) ** 2
+            self._guest_r2 = guest_r * guest_r
+            self._guest_rr = np.ascontiguousarray(
+                np.column_stack([self._guest_r2, self._guest_reach2])
+            )
+        if KERNEL is not None:
+            rr = self._guest_rr if len(guest_r) else np.zeros((0, 2))
+            return KERNEL.ir_frame(
+                x, y, self._rays, self._seg, self._ep, self._discs, guest_c, rr, self.sensors
+            )
         best = None
         if self._nseg:
             inv = self._inv
-            t = self._tt - (self._e_perp @ c) * inv
-            u = self._tu - (self.dirs_perp @ c)[:, None] * inv
+            t = self._tt - (self._ep0 * x + self._ep1 * y) * inv
+            u = self._tu - (self._dp0 * x + self._dp1 * y) * inv
             hit = (t >= 0) & (u >= 0) & (u <= 1)
             best = _MIN(t, axis=1, where=hit, initial=np.inf)  # = where(hit, t, inf).min(1)
         centres, r2 = self._near_c, self._near_r2
         if len(guest_r):
-            if guest_r is not self._guest_key:  # the crowd's radii: the same array every frame
-                self._guest_key = guest_r
-                self._guest_reach2 = (self.reach_m + guest_r) ** 2
-                self._guest_r2 = guest_r * guest_r
-            rel = guest_c - c
-            near = np.flatnonzero(_SUM(rel * rel, axis=1) < self._guest_reach2)
+            rel0, rel1 = guest_c[:, 0] - x, guest_c[:, 1] - y
+            near = np.flatnonzero(rel0 * rel0 + rel1 * rel1 < self._guest_reach2)
             if len(near):
                 centres = np.concatenate([centres, guest_c[near]])
                 r2 = np.concatenate([r2, self._guest_r2[near]])
         if len(r2):
-            dz = c - centres  # (C, 2)
-            dzt = dz.T
-            bq = (self.dirs @ dzt) + self._off_d_col
+            dz0, dz1 = x - centres[:, 0], y - centres[:, 1]  # (C,)
+            bq = (self._d0 * dz0 + self._d1 * dz1) + self._off_d_col
             q = (
-                2.0 * (self.offsets @ dzt)
-                + (_SUM(dz * dz, axis=1) - r2)[None, :]
+                2.0 * (self._o0 * dz0 + self._o1 * dz1)
+                + ((dz0 * dz0 + dz1 * dz1) - r2)
                 + self._off_off_col
             )
             disc = bq * bq - q
@@ -158,7 +184,8 @@ class IRArray:
             best = circles if best is None else np.minimum(best, circles)
         if best is None:
             return np.full(self.sensors, np.inf)
-        return _MIN(best.reshape(self.sensors, self.rays), axis=1)
+        # + 0.0: a range of exactly zero is +0.0 whichever zero the minimum kept
+        return _MIN(best.reshape(self.sensors, self.rays), axis=1) + 0.0
 
     def measure(self, true_m, noise, lost) -> tuple:
         """Readings as the sensor reports them: true range + ``noise`` (m); beyond the
@@ -213,13 +240,9 @@ def sweep_disc(
     hits = [ray_segments(o, d, grown_a, grown_b).ravel(), ray_circles(o, d, centres, radii).ravel()]
     if len(a):
         # already touching a wall and pushing into it: no motion at all
-        s = np.clip(
-            np.einsum("sj,sj->s", o - a, e) / np.maximum(np.einsum("sj,sj->s", e, e), 1e-300),
-            0.0,
-            1.0,
-        )
+        s = np.clip(_dot2(o - a, e) / np.maximum(_dot2(e, e), 1e-300), 0.0, 1.0)
         away = o - (a + s[:, None] * e)
-        touching = (np.hypot(*away.T) < radius_m) & (away @ d[0] < 0)
+        touching = (np.hypot(*away.T) < radius_m) & (_dot2(away, d) < 0)
         if touching.any():
             return 0.0
     first = min(float(h.min()) if h.size else math.inf for h in hits)
@@ -234,11 +257,7 @@ def disc_gap(
     gaps = [math.inf]
     a, e = scene.seg_a, scene.seg_b - scene.seg_a
     if len(a):
-        s = np.clip(
-            np.einsum("sj,sj->s", c - a, e) / np.maximum(np.einsum("sj,sj->s", e, e), 1e-300),
-            0.0,
-            1.0,
-        )
+        s = np.clip(_dot2(c - a, e) / np.maximum(_dot2(e, e), 1e-300), 0.0, 1.0)
         gaps.append(float(np.hypot(*(a + s[:, None] * e - c).T).min()))
     for centres, radii in ((scene.disc_c, scene.disc_r), (guest_c, guest_r)):
         if len(radii):
