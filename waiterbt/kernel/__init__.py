@@ -14,6 +14,7 @@ their NumPy/plain-float forms. Both give the same bits (tests/kernel/).
 
 from __future__ import annotations
 
+import importlib.util
 import os
 from types import ModuleType
 
@@ -29,18 +30,47 @@ def matmul(a: np.ndarray, b: np.ndarray) -> np.ndarray:
     return out
 
 
-def _load() -> ModuleType | None:
-    if os.environ.get("WAITERBT_KERNEL", "").strip().lower() == "python":
-        return None
+MODE = os.environ.get("WAITERBT_KERNEL", "").strip().lower() or "auto"
+"""``WAITERBT_KERNEL``: ``python`` never loads the kernel, ``numba`` loads it at import,
+anything else (``auto``, the default) after :data:`AUTO_AFTER` IR frames in one process."""
+
+AUTO_AFTER = 2000
+"""IR frames (320 s of simulation at 0.16 s a frame) before ``auto`` loads the kernel:
+loading numba and the kernel costs about 1 s of CPU per process, which a short run never
+earns back (docs/benchmarks.md "Issue 27, fourth round"); a sweep's worker pays it once."""
+
+KERNEL: ModuleType | None = None
+"""The compiled kernel module once loaded, else None: the NumPy/plain-float fallback.
+Callers read it as ``waiterbt.kernel.KERNEL`` at each call (it may change during a run:
+both paths give the same bits)."""
+
+NAME = "python"
+"""Which path runs now: ``numba`` or ``python``."""
+
+pending = MODE == "auto" and importlib.util.find_spec("numba") is not None
+"""Is ``auto`` still counting frames towards loading the kernel?"""
+_frames = 0
+
+
+def load() -> ModuleType | None:
+    """Load the compiled kernel now (None, and the fallback stays, without numba)."""
+    global KERNEL, NAME, pending
+    pending = False
     try:
         from waiterbt.kernel import compiled
     except ImportError:  # numba not installed: the fallback
         return None
+    KERNEL, NAME = compiled, "numba"
     return compiled
 
 
-KERNEL: ModuleType | None = _load()
-"""The compiled kernel module, or None for the NumPy/plain-float fallback."""
+def frame() -> None:
+    """One more IR frame: ``auto`` loads the kernel at the :data:`AUTO_AFTER`-th."""
+    global _frames
+    _frames += 1
+    if _frames >= AUTO_AFTER:
+        load()
 
-NAME = "numba" if KERNEL is not None else "python"
-"""Which path this process runs: ``numba`` or ``python``."""
+
+if MODE == "numba":
+    load()

@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from waiterbt.kernel import KERNEL
+from waiterbt import kernel as _kernel
 from waiterbt.motion.lti import foh, zoh
 
 if TYPE_CHECKING:
@@ -140,9 +140,10 @@ def simulate_slosh(t: np.ndarray, ax: np.ndarray, ay: np.ndarray, glass: Glass) 
         # Phi x summed in a fixed order, separately rounded (no BLAS ``@``), so the compiled
         # trace (waiterbt.kernel) gives the same bits: entry (i, j) of the new state is
         # ((phi[i,0] x[0,j] + phi[i,1] x[1,j]) + u0[i,j]) + u1[i,j]
-        if KERNEL is not None:
+        kernel = _kernel.KERNEL
+        if kernel is not None:
             phis = np.array([m[0] for m in maps])
-            eta[1:] = KERNEL.slosh_trace(phis, u0, u1)
+            eta[1:] = kernel.slosh_trace(phis, u0, u1)
         else:
             eta[1:] = _trace(maps, u0.tolist(), u1.tolist())
     rise = eta - glass.static_gain * acc

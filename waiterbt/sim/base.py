@@ -21,11 +21,14 @@ import math
 
 import numpy as np
 
-from waiterbt.kernel import KERNEL, matmul
+from waiterbt import kernel as _kernel
+from waiterbt.kernel import matmul
 from waiterbt.motion.kinematics import forward_matrix, inverse_matrix
 from waiterbt.motion.lti import zoh
 from waiterbt.motion.slosh import Glass
 from waiterbt.robot.profile import WheelConfig
+
+_ADD = np.add
 
 
 class OmniBase:
@@ -74,7 +77,7 @@ class OmniBase:
             self._rise = np.array([0.0, 0.0, 1.0, 0.0])
             self._rise_u = 0.0
         self._maps: dict[float, tuple[np.ndarray, np.ndarray, int]] = {}
-        self._columns: dict[float, list[np.ndarray]] = {}  # stack_x's columns (K, 1)
+        self._columns: dict[float, np.ndarray] = {}  # stack_x as (K, 4, 1)
         self._u_key: tuple[np.ndarray | None, np.ndarray | None] = (None, None)
         self._u_term = np.zeros(0)
 
@@ -147,7 +150,7 @@ class OmniBase:
             stack_x = np.vstack([p, np.array(rows_x)])
             stack_u = np.concatenate([g[:, 0], rows_u])
             maps = self._maps[dt_s] = (np.ascontiguousarray(stack_x), stack_u, n)
-            self._columns[dt_s] = [stack_x[:, i : i + 1].copy() for i in range(4)]
+            self._columns[dt_s] = stack_x[:, :, None].copy()
         return maps
 
     def advance(self, dt_s: float) -> float:
@@ -158,14 +161,15 @@ class OmniBase:
         if key[0] is not self._u_key[0] or key[1] is not self._u_key[1]:
             self._u_key = key
             self._u_term = stack_u[:, None] * self.u
-        if KERNEL is not None:
-            out, peak2, last2 = KERNEL.base_step(stack_x, self.x, self._u_term)
+        kernel = _kernel.KERNEL
+        if kernel is not None:
+            out, peak2, last2 = kernel.base_step(stack_x, self.x, self._u_term)
         else:
-            m0, m1, m2, m3 = self._columns[dt_s]
-            x = self.x
-            out = (((m0 * x[0] + m1 * x[1]) + m2 * x[2]) + m3 * x[3]) + self._u_term
-            rise = out[4:]
-            rise2 = (rise[:, 0] * rise[:, 0] + rise[:, 1] * rise[:, 1]).tolist()
+            # m x as products (K, 4, 2) summed over the middle axis strictly left to right
+            # (accumulate never sums pairwise): ((m0 x0 + m1 x1) + m2 x2) + m3 x3
+            out = _ADD.accumulate(self._columns[dt_s] * self.x, axis=1)[:, 3] + self._u_term
+            sq = out[4:] * out[4:]
+            rise2 = (sq[:, 0] + sq[:, 1]).tolist()
             peak2, last2 = max(rise2), rise2[-1]
         self.x = out[:4]
         x, y = out[0].tolist()

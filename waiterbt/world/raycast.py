@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from waiterbt.kernel import KERNEL
+from waiterbt import kernel as _kernel
 from waiterbt.robot.profile import IRConfig
 from waiterbt.world.geometry import Scene
 
@@ -151,9 +151,13 @@ class IRArray:
             self._guest_rr = np.ascontiguousarray(
                 np.column_stack([self._guest_r2, self._guest_reach2])
             )
-        if KERNEL is not None:
+        kernel = _kernel.KERNEL
+        if kernel is None and _kernel.pending:
+            _kernel.frame()
+            kernel = _kernel.KERNEL
+        if kernel is not None:
             rr = self._guest_rr if len(guest_r) else np.zeros((0, 2))
-            return KERNEL.ir_frame(
+            return kernel.ir_frame(
                 x, y, self._rays, self._seg, self._ep, self._discs, guest_c, rr, self.sensors
             )
         best = None
