@@ -24,7 +24,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from waiterbt import kernel as _kernel
+import waiterbt.kernel as _kernel
 from waiterbt.motion.lti import foh, zoh
 
 if TYPE_CHECKING:

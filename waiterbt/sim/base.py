@@ -21,7 +21,7 @@ import math
 
 import numpy as np
 
-from waiterbt import kernel as _kernel
+import waiterbt.kernel as _kernel
 from waiterbt.kernel import matmul
 from waiterbt.motion.kinematics import forward_matrix, inverse_matrix
 from waiterbt.motion.lti import zoh

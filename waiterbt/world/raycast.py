@@ -17,7 +17,7 @@ import math
 
 import numpy as np
 
-from waiterbt import kernel as _kernel
+import waiterbt.kernel as _kernel
 from waiterbt.robot.profile import IRConfig
 from waiterbt.world.geometry import Scene
 
