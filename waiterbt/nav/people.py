@@ -109,7 +109,11 @@ def guest_in_front(
 
 
 def first_leg_clear(
-    corridor: Corridor, ranges: Sequence[float], path: Sequence[Vec], need_m: float
+    corridor: Corridor,
+    ranges: Sequence[float],
+    path: Sequence[Vec],
+    need_m: float,
+    spread: Sequence[bool] | None = None,
 ) -> bool:
     """Is the corridor along the path free for its first ``need_m`` in the IR now?
 
@@ -119,7 +123,9 @@ def first_leg_clear(
     the disc swept along the polyline), not along the first leg's direction: a way round
     that starts with a stub of a centimetre and then turns at a guest beside the robot was
     offered as clear and held for good (generated lounge 9 of ``bench/navigate_rooms.py``,
-    `blocked for 20 s`). Unknown (NaN) counts as blocked.
+    `blocked for 20 s`). Unknown (NaN) counts as blocked. ``spread`` (the people, one bool
+    per sensor) judges those echoes across the blind wedges beside their cones, as the
+    guard does (:meth:`Corridor.along_path`).
     """
     if len(path) < 2:
         return True
@@ -127,7 +133,7 @@ def first_leg_clear(
     rel = [(x - x0, y - y0) for x, y in path]
     if all(math.hypot(x, y) < 1e-9 for x, y in rel[1:]):
         return True
-    free, _ = corridor.along_path(ranges, _first(rel, need_m))
+    free, _ = corridor.along_path(ranges, _first(rel, need_m), spread=spread)
     return free >= need_m  # False for NaN too
 
 
@@ -153,18 +159,23 @@ SHUFFLE_M = 0.1
 
 
 def escape_path(
-    corridor: Corridor, planner: PathPlanner, ranges: Sequence[float], here: Vec
+    corridor: Corridor,
+    planner: PathPlanner,
+    ranges: Sequence[float],
+    here: Vec,
+    spread: Sequence[bool] | None = None,
 ) -> list[Vec] | None:
     """Hemmed in (no path starts clear): a short step (up to 0.3 m) in the clearest of 16
     directions whose corridor is clear for more than ``CLEAR_START_M`` and whose end the map
     leaves free; failing that, a shuffle of up to 0.1 m where the corridor is clear for more
     than 0.35 m (the guests round the robot move, and a new place may open a way); None if
-    there is not even that (wait, and look again)."""
+    there is not even that (wait, and look again). ``spread``: as for
+    :func:`first_leg_clear`."""
     for need, longest in ((CLEAR_START_M, 0.3), (SHUFFLE_CLEAR_M, SHUFFLE_M)):
         best, best_free = None, need
         for k in range(16):
             a = 2 * math.pi * k / 16
-            free = corridor.clearance(ranges, math.cos(a), math.sin(a))
+            free = corridor.clearance(ranges, math.cos(a), math.sin(a), spread=spread)
             if free == free and free > best_free:  # NaN: unknown, never chosen
                 step = min(longest, free - need + 0.1 if longest > SHUFFLE_M else free - need)
                 end = (here[0] + step * math.cos(a), here[1] + step * math.sin(a))

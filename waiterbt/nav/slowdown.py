@@ -97,7 +97,7 @@ def path_cap(run: RunContext, swept: SweptPath, ranges: Sequence[float]) -> floa
     for rule in run.guard.clear_rules():
         if rule.sensors != "corridor":
             continue
-        free = rule.free_along(ranges, pose, swept)
+        free = rule.free_along(ranges, pose, swept, True)  # people: as the guard judges them
         if free == free:  # NaN (no data): the guard's to judge
             cap = min(cap, speed_cap(free, rule.range_m, run.engine.limits, lag, run.dt_s))
     return cap
@@ -135,7 +135,7 @@ def ray_cap(
     for rule in run.guard.clear_rules():
         if rule.sensors != "corridor":
             continue
-        free, _ = rule.corridor.along_path(ranges, ray, rule.margin_m)
+        free, _ = rule.corridor.along_path(ranges, ray, rule.margin_m, spread=True)
         if free == free and free < reach:
             cap = min(cap, speed_cap(free, rule.range_m, run.engine.limits, lag, run.dt_s))
     return cap

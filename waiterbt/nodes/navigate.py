@@ -421,7 +421,8 @@ class Navigate(MotionLeaf):
                 run.emit(f"navigate: no free path to {self._label()} now")
             from waiterbt.nav.people import escape_path
 
-            path = escape_path(self.corridor, self.planner_touch(), ranges, here)
+            spread = self._people(ranges, run.pose()) if len(ranges) else None
+            path = escape_path(self.corridor, self.planner_touch(), ranges, here, spread)
             if path is None:
                 self.follower = None
                 run.engine.stop("smooth")
@@ -447,6 +448,7 @@ class Navigate(MotionLeaf):
         from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
 
         run = self.run
+        spread = self._people(ranges, run.pose()) if len(ranges) else None
         first: PathPlanner | None = None
         for planner in planners if planners is not None else self._planners():
             first = first or planner
@@ -461,7 +463,9 @@ class Navigate(MotionLeaf):
                     path = wide.plan(here, goal)  # wider of the map where the room allows
                 if path is None:
                     path = planner.plan(here, goal)
-                if path is not None and first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
+                if path is not None and first_leg_clear(
+                    self.corridor, ranges, path, CLEAR_START_M, spread
+                ):
                     return path, planner
                 # else it would start straight at someone the IR sees close by
         assert first is not None  # there is always the map's own, or the one round people
@@ -478,7 +482,8 @@ class Navigate(MotionLeaf):
             self.corridor = Corridor(run.robot)
         ranges = run.obs.ranges if run.obs is not None else ()
         here = self._to_map(run.pose())
-        path = escape_path(self.corridor, self.planner_touch(), ranges, here)
+        spread = self._people(ranges, run.pose()) if len(ranges) else None
+        path = escape_path(self.corridor, self.planner_touch(), ranges, here, spread)
         if path is None:
             return False
         self.planned_at = run.clock.now()
@@ -668,7 +673,9 @@ class Navigate(MotionLeaf):
         if self.corridor is None:
             self.corridor = Corridor(run.robot)
         here = self._to_map(run.pose())
-        aside = escape_path(self.corridor, self.planner_touch(), run.obs.ranges, here)
+        ranges = run.obs.ranges
+        spread = self._people(ranges, run.pose())
+        aside = escape_path(self.corridor, self.planner_touch(), ranges, here, spread)
         if aside is not None:
             run.emit("navigate: held: a step aside offered")
             self.offer_aside = True

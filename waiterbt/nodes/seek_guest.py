@@ -125,6 +125,7 @@ class SeekGuest(MotionLeaf):
         self.sightings: list[list[float]] = []
         self.roam_sighting: list[float] | None = None  # the one the roaming path heads for
         self.shared: Any = None  # the roaming path shared with the guards now
+        self._mask: Any = None  # the last people mask worked out: (ranges, pose, mask)
 
     def setup(self, **kwargs: Any) -> None:
         super().setup(**kwargs)
@@ -200,8 +201,36 @@ class SeekGuest(MotionLeaf):
         if grant is None:
             self.shared = None
             return
-        self.shared = SweptPath(tuple(odom), "", (), 0.0) if odom is not None else None
+        self.shared = (
+            SweptPath(tuple(odom), "", (), 0.0, people=self._people) if odom is not None else None
+        )
         grant.offer(self.shared)
+
+    def _people(self, ranges: Any, pose: tuple[float, float]) -> Any:
+        """Which readings of ``ranges`` (taken at the odometry ``pose``) the map does not
+        explain -- people, guests served or left alone included; the guards ask it through
+        the shared path (as ``navigate``'s), so that they judge a person seen at a cone's
+        edge across the wedge beside it, and straight ahead of the motion over the range
+        (``waiterbt/robot/corridor.py``). Worked out once a frame."""
+        last = self._mask
+        if last is not None and last[0] is ranges and last[1] == pose:
+            return last[2]
+        from waiterbt.nav.people import unexplained_mask
+
+        if self.outlines is None:
+            mask = np.zeros(len(ranges), dtype=bool)
+        else:
+            here = self.nav_map.to_map(pose)
+            mask = unexplained_mask(
+                self.outlines,
+                here,
+                ranges,
+                self._bearings,
+                self.run.robot.radius_m,
+                self.explained_m,
+            )
+        self._mask = (ranges, pose, mask)
+        return mask
 
     def _speed_cap(self) -> float:
         """The roaming path's speed cap (m/s) from the free distance along it to the people
@@ -210,18 +239,16 @@ class SeekGuest(MotionLeaf):
         run = self.run
         if self.shared is None or run.obs is None or self.outlines is None:
             return math.inf
-        from waiterbt.nav.people import unexplained_mask
-        from waiterbt.nav.slowdown import path_cap
+        from waiterbt.nav.slowdown import path_cap, ray_cap
 
         ranges = run.obs.ranges
-        here = self.nav_map.to_map(run.pose())
-        mask = unexplained_mask(
-            self.outlines, here, ranges, self._bearings, run.robot.radius_m, self.explained_m
-        )
+        mask = self._people(ranges, run.pose())
         if not mask.any():
             return math.inf
         people = tuple(r if m else math.inf for r, m in zip(ranges, mask))
-        return path_cap(run, self.shared, people)
+        # along the path, and straight along the motion (as the guard judges people)
+        cap = path_cap(run, self.shared, people)
+        return min(cap, ray_cap(run, self.shared, people, run.motion.velocity))
 
     # --- what the robot sees ----------------------------------------------------------------
     def unexplained(self) -> list[tuple[float, float]]:
@@ -455,11 +482,14 @@ class SeekGuest(MotionLeaf):
 
         ranges = run.obs.ranges if run.obs is not None else ()
         here = self.nav_map.to_map(run.pose())
+        spread = self._people(ranges, run.pose()) if len(ranges) else None
         self.roam_sighting = None
         for s in sorted(self.sightings, key=lambda s: math.dist(s[:2], here))[:_TRIES]:
             goal = planner.nearest_free((s[0], s[1]))
             path = planner.plan(here, goal)
-            if path is not None and first_leg_clear(self._corridor(), ranges, path, CLEAR_START_M):
+            if path is not None and first_leg_clear(
+                self._corridor(), ranges, path, CLEAR_START_M, spread
+            ):
                 self.roam_cell, self.roam_sighting, self.roam_estops = None, s, run.counters.estops
                 return path
         if len(self.cells):
@@ -472,10 +502,10 @@ class SeekGuest(MotionLeaf):
                 goal = (float(self.cells[i, 0]), float(self.cells[i, 1]))
                 path = planner.plan(here, goal)
                 if path is not None and first_leg_clear(
-                    self._corridor(), ranges, path, CLEAR_START_M
+                    self._corridor(), ranges, path, CLEAR_START_M, spread
                 ):
                     self.roam_cell, self.roam_estops = int(i), run.counters.estops
                     return path
         from waiterbt.nav.people import escape_path
 
-        return escape_path(self._corridor(), planner, ranges, here)
+        return escape_path(self._corridor(), planner, ranges, here, spread)

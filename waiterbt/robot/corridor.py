@@ -39,33 +39,99 @@ Vec = tuple[float, float]
 #: it shares is off that path: the straight way ahead is judged over the whole range too
 AGREE_COS = math.cos(math.radians(45.0))
 
+#: how far across the blind wedge between two cones a person's echo is judged, as a share of
+#: the wedge's angle from the cone's edge (1.0: to the neighbouring cone's edge). A quarter:
+#: the esther profiles' 17-degree cones judged over 31 degrees. The whole wedge (and half of
+#: it) stops ``navigate`` passing a guest 0.1 m off in a narrow room (docs/benchmarks.md,
+#: "The guard at a cone's edge")
+WEDGE_SHARE = 0.25
+
 
 class Corridor:
     """The IR array's geometry, precomputed for :meth:`clearance`."""
 
     def __init__(self, robot: RobotProfile):
         self.radius_m = robot.radius_m
+        #: a reading of -inf (too close to measure) is an echo anywhere from the sensor out to
+        #: the IR's minimum range: points at both
+        self.min_range_m = robot.ir.min_range_m
         half = math.radians(robot.ir.fov_deg) / 2.0
         # per sensor: its position on the rim and the directions of its cone's edges and centre
         self.sensors: list[tuple[float, float, tuple[tuple[float, float], ...]]] = []
-        for bearing in robot.ir.bearings_deg:
-            b = math.radians(bearing)
+        #: per sensor: those directions and the blind wedges beside the cone, WEDGE_SHARE of
+        #: the way to each neighbouring cone's edge (:meth:`wedges`), for people's echoes
+        self.wide: list[tuple[tuple[float, float], ...]] = []
+        bearings = [math.radians(b) for b in robot.ir.bearings_deg]
+        for b in bearings:
             rays = tuple((math.cos(b + d), math.sin(b + d)) for d in (-half, 0.0, half))
             self.sensors.append((self.radius_m * math.cos(b), self.radius_m * math.sin(b), rays))
+            self.wide.append(rays + self.wedges(b, bearings, half))
+
+    @staticmethod
+    def wedges(
+        b: float, bearings: Sequence[float], half: float, step: float = math.radians(4.0)
+    ) -> tuple[tuple[float, float], ...]:
+        """Directions (unit vectors) into the blind wedges on both sides of the cone at
+        bearing ``b`` (rad): from its edge (``half`` off its axis) ``WEDGE_SHARE`` of the
+        way to the edge of the neighbouring cone on that side, at most ``step`` apart. An
+        echo at a cone's edge may be the rim of a guest who stands in the wedge, across the
+        robot's path, and whom no other cone sees
+        (``docs/navigation.md#the-guards-blind-spots``)."""
+        out: list[tuple[float, float]] = []
+        for side in (-1.0, 1.0):
+            gaps = [(side * (o - b)) % (2 * math.pi) for o in bearings if o != b]
+            if not gaps:
+                continue
+            reach = half + WEDGE_SHARE * (min(gaps) - 2.0 * half)  # into the wedge
+            if reach <= half:
+                continue  # the cones overlap: no wedge
+            n = max(1, math.ceil((reach - half) / step))
+            for k in range(1, n + 1):
+                d = side * (half + (reach - half) * k / n)
+                out.append((math.cos(b + d), math.sin(b + d)))
+        return tuple(out)
+
+    def _rays(
+        self, i: int, spread: Sequence[bool] | bool | None
+    ) -> tuple[tuple[float, float], ...]:
+        """The directions an echo of sensor ``i`` is judged at: its cone, or with ``spread``
+        (True, or True at ``i``) the cone and the blind wedges beside it."""
+        if spread is True or (spread is not None and spread is not False and spread[i]):
+            return self.wide[i]
+        return self.sensors[i][2]
+
+    def _reaches(self, r: float) -> tuple[float, ...]:
+        """The ranges a reading stands for: itself, or for -inf (too close to measure) the
+        sensor itself and the minimum range (the echo is somewhere in between)."""
+        if r == -math.inf:
+            return (0.0, self.min_range_m)
+        return (max(r, 0.0),)
 
     def clearance(
-        self, ranges: Sequence[float], vx: float, vy: float, margin_m: float = 0.05
+        self,
+        ranges: Sequence[float],
+        vx: float,
+        vy: float,
+        margin_m: float = 0.05,
+        spread: Sequence[bool] | bool | None = None,
     ) -> float:
         """Free distance (m) ahead along (vx, vy); ``inf`` when nothing is in the corridor.
 
-        A reading of ``-inf`` (too close to measure) puts the point at the sensor itself;
-        ``+inf`` and NaN put no point. If every sensor facing the direction of motion has no
-        data (NaN), the result is NaN: unknown, which the caller must treat as blocked.
+        A reading of ``-inf`` (too close to measure) puts points at the sensor itself and at
+        the IR's minimum range; ``+inf`` and NaN put no point. If every sensor facing the
+        direction of motion has no data (NaN), the result is NaN: unknown, which the caller
+        must treat as blocked. ``spread`` (True, or a bool per sensor: the people) judges
+        those echoes across the blind wedges beside their cones too (:meth:`wedges`).
         """
-        return self.nearest(ranges, vx, vy, margin_m)[0]
+        return self.nearest(ranges, vx, vy, margin_m, spread)[0]
 
     def nearest(
-        self, ranges: Sequence[float], vx: float, vy: float, margin_m: float = 0.05
+        self,
+        ranges: Sequence[float],
+        vx: float,
+        vy: float,
+        margin_m: float = 0.05,
+        spread: Sequence[bool] | bool | None = None,
     ) -> tuple[float, int | None]:
         """:meth:`clearance` and the index of the sensor whose echo limits it (None if none)."""
         speed = math.hypot(vx, vy)
@@ -76,25 +142,28 @@ class Corridor:
         best = math.inf
         which: int | None = None
         facing = blind = 0
-        for i, ((sx, sy, rays), r) in enumerate(zip(self.sensors, ranges)):
-            if sx * ux + sy * uy <= 0.0:
-                continue  # a sensor on the back half sees nothing the robot moves into
-            facing += 1
+        for i, ((sx, sy, _), r) in enumerate(zip(self.sensors, ranges)):
+            front = sx * ux + sy * uy > 0.0
+            if front:
+                facing += 1
             if r != r:  # NaN: no data from this sensor
-                blind += 1
+                blind += front
                 continue
             if r == math.inf:
                 continue
-            r = max(r, 0.0)
-            for dx, dy in rays:
-                px, py = sx + r * dx, sy + r * dy
-                along = px * ux + py * uy
-                lateral = abs(px * uy - py * ux)
-                if along <= 0.0 or lateral >= half_width:
-                    continue
-                reach = along - math.sqrt(half_width * half_width - lateral * lateral)
-                if reach < best:
-                    best, which = reach, i
+            rays = self._rays(i, spread)
+            if not front and rays is self.sensors[i][2] and r != -math.inf:
+                continue  # a sensor on the back half sees nothing the robot moves into
+            for rr in self._reaches(r):
+                for dx, dy in rays:
+                    px, py = sx + rr * dx, sy + rr * dy
+                    along = px * ux + py * uy
+                    lateral = abs(px * uy - py * ux)
+                    if along <= 0.0 or lateral >= half_width:
+                        continue
+                    reach = along - math.sqrt(half_width * half_width - lateral * lateral)
+                    if reach < best:
+                        best, which = reach, i
         if facing and blind == facing:
             return math.nan, None
         return max(best, 0.0), which
@@ -106,6 +175,7 @@ class Corridor:
         margin_m: float = 0.05,
         expected: Sequence[Vec] = (),
         expected_m: float = 0.0,
+        spread: Sequence[bool] | bool | None = None,
     ) -> tuple[float, int | None]:
         """Free distance (m) along the polyline ``path`` (relative to the robot's centre,
         starting at it) before the disc of radius + ``margin_m`` first touches an echo, and
@@ -113,8 +183,9 @@ class Corridor:
         (the robot stops there). Echoes within ``expected_m`` of the closed polyline
         ``expected`` (relative too: the place the robot closes on) are left out. NaN when
         every sensor facing the first leg has no data. Echo points as in :meth:`nearest`
-        (the edges and centre of each cone); on the first leg only points ahead of the
-        centre count, as there."""
+        (the edges and centre of each cone, across the wedges beside it with ``spread``,
+        -inf at the sensor and at the minimum range); on the first leg only points ahead of
+        the centre count, as there."""
         if len(path) < 2:
             return math.inf, None
         legs: list[tuple[float, float, float, float, float, float]] = []
@@ -132,16 +203,16 @@ class Corridor:
         hw2 = hw * hw
         best, which = math.inf, None
         facing = blind = 0
-        for i, ((sx, sy, rays), r) in enumerate(zip(self.sensors, ranges)):
+        for i, ((sx, sy, _), r) in enumerate(zip(self.sensors, ranges)):
             if sx * ux0 + sy * uy0 > 0.0:
                 facing += 1
                 if r != r:
                     blind += 1
             if r != r or r == math.inf:
                 continue
-            r = max(r, 0.0)
-            for dx, dy in rays:
-                px, py = sx + r * dx, sy + r * dy
+            rays = self._rays(i, spread)
+            points = [(sx + rr * dx, sy + rr * dy) for rr in self._reaches(r) for dx, dy in rays]
+            for px, py in points:
                 if expected and _near_polyline(px, py, expected, expected_m):
                     continue
                 for k, (ax, ay, ux, uy, n, s0) in enumerate(legs):
@@ -399,7 +470,10 @@ class ClearRule:
         explained = swept.explained_m
         corridor, margin = self.corridor, self.margin_m
         path = swept.ahead(pose)
-        ahead, sensor = corridor.along_path(ranges, path, margin, outline, explained)
+        # the people the leaf marks are judged across the blind wedges beside their cones: a
+        # guest seen at a cone's edge may stand across the path where no cone sees them
+        spread = swept.people(ranges, pose) if swept.people is not None else None
+        ahead, sensor = corridor.along_path(ranges, path, margin, outline, explained, spread)
         self.path_free = (ranges, swept, pose, ahead)
         if math.isnan(ahead):
             return Blocked(math.nan, "no IR data")
@@ -419,7 +493,7 @@ class ClearRule:
                 if n > 1e-9 and not arriving and (px * vx + py * vy) / (n * speed) < AGREE_COS:
                     reach = max(stop_m, within)
             ray = [(0.0, 0.0), (vx / speed * reach, vy / speed * reach)]
-            near, sensor = corridor.along_path(ranges, ray, margin, outline, explained)
+            near, sensor = corridor.along_path(ranges, ray, margin, outline, explained, spread)
             if near < reach:
                 return Blocked(near, f"sensor {sensor}")
             if swept.people is not None:
@@ -464,23 +538,30 @@ class ClearRule:
         people = [r if m else math.inf for r, m in zip(ranges, mask)]
         ray = [(0.0, 0.0), (vx / speed * reach, vy / speed * reach)]
         near, sensor = self.corridor.along_path(
-            people, ray, self.margin_m, outline, swept.explained_m
+            people, ray, self.margin_m, outline, swept.explained_m, True
         )
         if near < reach:
             return Blocked(near, f"sensor {sensor}: someone ahead")
         return None
 
-    def free_along(self, ranges: Sequence[float], pose: Vec, swept: SweptPath) -> float:
+    def free_along(
+        self,
+        ranges: Sequence[float],
+        pose: Vec,
+        swept: SweptPath,
+        spread: Sequence[bool] | bool | None = None,
+    ) -> float:
         """The free distance (m) along the shared path ``swept`` from ``pose`` (as the guard
-        judges it: the disc plus ``margin``, the place's own echoes left out); the guard's
-        own measure of this tick when it has made one."""
+        judges it: the disc plus ``margin``, the place's own echoes left out, ``spread`` as
+        for :meth:`Corridor.along_path`); the guard's own measure of this tick when it has
+        made one."""
         last = self.path_free
         if last is not None and last[0] is ranges and last[1] is swept and last[2] == pose:
             return last[3]
         x, y = pose
         outline = [(ox - x, oy - y) for ox, oy in swept.outline]
         ahead, _ = self.corridor.along_path(
-            ranges, swept.ahead(pose), self.margin_m, outline, swept.explained_m
+            ranges, swept.ahead(pose), self.margin_m, outline, swept.explained_m, spread
         )
         self.path_free = (ranges, swept, pose, ahead)
         return ahead
