@@ -159,13 +159,77 @@ def test_a_person_straight_ahead_in_a_turns_blend_stops_the_robot():
 
     seen = SweptPath(tuple(ahead), people=person(0))
     why = rule.blocked(ranges, (0.0, 0.0), vx, vy, seen, stop_m, blend_m)
-    assert why is not None and why.clearance_m < 0.2 and "someone ahead" in str(why)
+    # judged into the wedge beside cone 0 (where the person may stand), the path itself is
+    # blocked within the range and said first; before, only the straight way ahead was
+    # ("someone ahead" at 0.147 m)
+    assert why is not None and why.clearance_m < 0.3 and str(why).startswith("sensor 0 ")
     # the same echo explained by the map (a table the path turns round): not judged so
     table = SweptPath(tuple(ahead), people=lambda r, pose: [False] * 8)
     assert rule.blocked(ranges, (0.0, 0.0), vx, vy, table, stop_m, blend_m) is None
     # at rest (no stopping distance, no blend) the straight way beyond the vertex is not
-    # judged: a start is not cut short by someone the path turns away from
-    assert rule.blocked(ranges, (0.0, 0.0), vx, vy, seen) is None
+    # judged: a start is not cut short by someone the path turns away from. (The path
+    # itself is: into the wedge beside cone 0 the person may stand 1 mm inside the turned
+    # leg's corridor, so this start is held on the path, not by the straight way)
+    rest = rule.blocked(ranges, (0.0, 0.0), vx, vy, seen)
+    assert rest is not None and str(rest).startswith("sensor 0 on the path")
+    assert rule.blocked(ranges, (0.0, 0.0), vx, vy, table) is None
     # nor a person beyond the path's end, where the robot stops
     short = SweptPath(((0.0, 0.0), (-0.05, -0.005)), people=person(0))
     assert rule.blocked(ranges, (0.0, 0.0), vx, vy, short, stop_m, blend_m) is None
+
+
+def test_a_standing_guest_seen_at_a_cone_s_edge_across_the_path_stops_the_robot():
+    """The evening in the randomised ballroom, seed 122 (speed3 merged, before this guard):
+    seek_guest's roam started 0.12 m beside a standing guest (radius 0.21 m) whose body
+    crossed the planned path, seen only at the edge of cone 6: the echo lay 4 cm beside the
+    corridor, so the path was judged clear until sensor 6 read too close to measure, 0.05 m
+    from the guest at 0.25 m/s, and the robot touched them. This is that tick, 0.077 m from
+    the guest (true gap, the simulator's ground truth): a person's echo is judged into the
+    blind wedge beside its cone, where the rest of the guest stands and no cone sees."""
+    from waiterbt.motion.limits import stopping_distance
+    from waiterbt.robot.corridor import ClearRule, SweptPath
+    from waiterbt.robot.profile import DEFAULT
+
+    rule = ClearRule(DEFAULT, 0.3)
+    ranges = [math.inf, math.inf, math.inf, math.nan, math.inf, 1.0873, 0.1167, 0.7640]
+    pose = (3.358945, 8.015256)
+    points = ((3.324282, 8.061487), (4.293527, 6.774732), (4.514547, 6.443953))
+    vx, vy = 0.126348, -0.167738
+    speed = math.hypot(vx, vy)
+    lag = DEFAULT.wheels.motor_lag_s
+    stop_m = stopping_distance(speed, 1.0, 5.0, lag) + 0.03
+    blend_m = stopping_distance(speed, 0.3, 0.5, lag)
+    people = [False] * 6 + [True, True]  # sensors 6 and 7: echoes the map does not explain
+    seen = SweptPath(points, people=lambda r, p: people)
+    why = rule.blocked(ranges, pose, vx, vy, seen, stop_m, blend_m, 0.259)
+    assert why is not None and "sensor 6" in str(why) and why.clearance_m < 0.259
+    # the same echo explained by the map (a table's edge): judged by its cone only, as before
+    table = SweptPath(points, people=lambda r, p: [False] * 8)
+    assert rule.blocked(ranges, pose, vx, vy, table, stop_m, blend_m, 0.259) is None
+
+
+def test_a_too_close_reading_beside_the_way_blocks_a_start_along_it():
+    """A guest pressed against the robot's side reads too close to measure (-inf). Before, a
+    -inf put the echo at the sensor itself, on the rim: for a sensor just behind square to
+    the way (91 degrees off) the sensor was on the back half and left out, so the way
+    counted as clear and a motion started (after an e-stop, too) along the guest's body. The
+    echo is somewhere between the sensor and the IR's minimum range: the cone's forward edge
+    at that range is ahead of the centre and in the corridor. (Up to 90 degrees off, the
+    point on the rim blocked the way already.)"""
+    from waiterbt.robot.corridor import ClearRule, Corridor
+    from waiterbt.robot.profile import DEFAULT
+
+    bearings = DEFAULT.ir.bearings_deg
+    side = 2  # the sensor at 67.5 degrees: the way is along -23.5 degrees, 91 degrees off
+    a = math.radians(bearings[side] - 91.0)
+    vx, vy = math.cos(a), math.sin(a)
+    ranges = [math.inf] * 8
+    ranges[side] = -math.inf
+    corridor = Corridor(DEFAULT)
+    assert corridor.clearance(ranges, vx, vy) == 0.0
+    why = ClearRule(DEFAULT, 0.3).blocked(ranges, (0.0, 0.0), vx, vy)
+    assert why is not None and str(why) == f"sensor {side} at 0.000 m"
+    # the same sensor with nothing in reach, or the way straight away from it: clear
+    assert corridor.clearance([math.inf] * 8, vx, vy) == math.inf
+    away = math.radians(bearings[side] + 180.0)
+    assert corridor.clearance(ranges, math.cos(away), math.sin(away)) == math.inf
