@@ -445,25 +445,41 @@ class Navigate(MotionLeaf):
         one when none has a path)."""
         from waiterbt.nav.goals import goal_candidates
         from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
+        from waiterbt.nav.planner import path_length
 
         run = self.run
         first: PathPlanner | None = None
+        #: a way round the people seen that is a detour (DETOUR_M longer than the map's own
+        #: path to its goal): taken only if the next planner (closer past them) has no
+        #: shorter one (docs/navigation.md#close-past-people)
+        detour: tuple[list[tuple[float, float]], PathPlanner, float] | None = None
+        static = self.planner_static()
         for planner in planners if planners is not None else self._planners():
             first = first or planner
             near = here if self.prefer is None else self.prefer
             goals = goal_candidates(
                 self.nav_map, planner, self.to, self.side, near, self.gap_m, run.robot
             )
-            wide = self.planner_wide() if planner is self.planner_static() else None
+            wide = self.planner_wide() if planner is static else None
             for goal in goals[:TRIES]:
                 path = None
                 if wide is not None and wide.is_free(goal):
                     path = wide.plan(here, goal)  # wider of the map where the room allows
                 if path is None:
                     path = planner.plan(here, goal)
-                if path is not None and first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
-                    return path, planner
-                # else it would start straight at someone the IR sees close by
+                if path is None or not first_leg_clear(self.corridor, ranges, path, CLEAR_START_M):
+                    continue  # else it would start straight at someone the IR sees close by
+                length = path_length(path)
+                if detour is not None:
+                    return (path, planner) if length < detour[2] else detour[:2]
+                if planner is not static:
+                    direct = static.plan(here, path[-1])
+                    if direct is not None and length - path_length(direct) > DETOUR_M:
+                        detour = (path, planner, length)
+                        break  # the next planner, closer past people, may have a shorter way
+                return path, planner
+        if detour is not None:
+            return detour[:2]
         assert first is not None  # there is always the map's own, or the one round people
         return None, first
 
