@@ -9,7 +9,10 @@ distance of the robot's *true* final position from its start (home), collisions,
 and the social-navigation measures (a recorder reads the simulator's ground truth every tick):
 time to goal (the successful runs' time), e-stops per hour of driving, the least distance from
 the robot's rim to a guest's, and personal-space intrusions -- ticks (and separate episodes) in
-which a guest's rim is within 0.45 m of the robot's while the robot moves.
+which a guest's rim is within 0.45 m of the robot's while the robot moves. Rooms whose
+standing guests close the only way to a place of the route for the whole run (the
+ground-truth check of ``waiterbt/nav/feasible.py``) are reported as such, and the share home
+is given over all rooms and over the rooms that can be done.
 
     PYTHONPATH=. python bench/navigate_rooms.py [--rooms 500] [--guests none] [--workers 2]
 
@@ -42,6 +45,8 @@ PERSONAL_M = 0.45
 REASONS = ("blocked for", "no free path for", "stuck for", "no way round", "no progress for")
 #: the robot moves when its true speed is above this (m/s)
 MOVING_MPS = 0.01
+#: navigate's default gap at a place (m): where the feasibility check looks for a spot
+GAP_M = 0.45
 
 
 class Social:
@@ -164,6 +169,7 @@ def one(args: tuple[int, str]) -> dict:
     with tempfile.TemporaryDirectory() as tmp:
         text, kind, places = route(seed, guests, Path(tmp))
         mission = waiterbt.load_mission(text)
+        closed = closed_places(mission, seed, places)
         social = Social()
         summary = waiterbt.run_mission(mission, seed=seed, recorders=[social]).as_dict()
     tx, ty = summary["true_final_pose"]
@@ -184,7 +190,19 @@ def one(args: tuple[int, str]) -> dict:
         "estop_log": social.estops,
         "odom_err_m": social.odom_err,
         "belief_err_m": social.belief_err,
+        "closed": closed,
     }
+
+
+def closed_places(mission, seed: int, places: str) -> list[str]:  # noqa: ANN001 - a Mission
+    """The places of the route that no navigation can reach while the room's standing
+    guests stand: the ground-truth check of ``waiterbt/nav/feasible.py`` on the concrete
+    world of ``seed`` (the robot's disc kept the guard's margin off everything)."""
+    from waiterbt.nav.feasible import unreachable
+
+    world = mission.world_for(seed)
+    goals = list(dict.fromkeys(places.split(" -> ")))
+    return [str(g) for g in unreachable(world, goals, mission.robot.radius_m, gap_m=GAP_M)]
 
 
 def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
@@ -233,6 +251,22 @@ def main(argv: list[str] | None = None) -> int:
     print(
         f"home within {HOME_M} m: {len(home)} of {n} = {len(home) / n:.1%} (95 % {lo:.1%}-{hi:.1%})"
     )
+    # rooms no navigation can do: a standing guest closes the only way to a place for the
+    # whole run (waiterbt/nav/feasible.py, on the ground truth; docs/navigation.md)
+    closed = [r for r in rows if r.get("closed")]
+    if closed:
+        feasible = [r for r in rows if not r.get("closed")]
+        ok = sum(r in home for r in feasible)
+        flo, fhi = wilson(ok, len(feasible))
+        print(
+            f"closed by standing guests (cannot be done): {len(closed)} rooms (seeds "
+            f"{', '.join(str(r['seed']) for r in closed)}); home in "
+            f"{sum(r in home for r in closed)} of them"
+        )
+        print(
+            f"home over the {len(feasible)} rooms that can be done: {ok} of {len(feasible)} = "
+            f"{ok / max(len(feasible), 1):.1%} (95 % {flo:.1%}-{fhi:.1%})"
+        )
     hits = sum(r["collisions"] for r in rows)
     print(f"collisions: {hits} in {sum(r['collisions'] > 0 for r in rows)} runs")
     estops = [r["estops"] for r in rows]
@@ -284,9 +318,11 @@ def main(argv: list[str] | None = None) -> int:
     if args.failures:
         for r in rows:
             if r not in home:
+                shut = r.get("closed")
                 print(
                     f"seed {r['seed']} {r['kind']} {r['places']}: {r['status']}, home "
                     f"{r['home_m']:.2f} m, e-stops {r['estops']}, {r['reason']}"
+                    + (f" [closed by standing guests: {', '.join(shut)}]" if shut else "")
                 )
     if args.estops:
         for r in rows:

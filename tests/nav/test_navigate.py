@@ -445,6 +445,33 @@ def test_held_by_a_guest_off_the_way_in_a_narrow_room_the_way_round_passes_close
     assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 1
 
 
+def test_a_guest_in_a_gap_is_passed_closer_rather_than_round_the_room(run, tmp_path):
+    # a guest (0.2 m) stands in the 1.32 m gap between two boxes, across the straight way,
+    # seen at the start. Round the 0.3 m disc at the echo, kept 0.15 m off, the gap is closed
+    # and the way round the boxes is 3.9 m longer; past the guest's body, 0.1 m off, it is
+    # open. Before, the first plan's detour was taken: "people in the way; waiting" 3 s, then
+    # 6.77 m round the lower box in 29 s. Now a detour is taken only when the plan closer past
+    # the people has no shorter way (docs/navigation.md#close-past-people): the straight 2.8 m
+    world = tmp_path / "gap_guest.yaml"
+    world.write_text(
+        "room: {width: 7, height: 6}\nrobot: {start: [2.2, 3.19]}\n"
+        "objects:\n  - box: {at: [3, 4.885], size: [0.4, 2.23]}\n"
+        "  - box: {at: [3, 1.6775], size: [0.4, 1.555]}\n"
+        "guests:\n  - stand: {at: [3, 3.52], radius: 0.2}\n"
+    )
+    ran = run(mission(tmp_path, "navigate: {to: [5, 3.19]}", world, duration=60), seed=0)
+    s = ran.summary
+    events = [e for row in ran.trace["event"] for e in row.split(";") if e]
+    assert not any("people in the way" in e for e in events)
+    assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 0
+    assert s["distance_m"] < 3.2  # the straight 2.8 m, not 6.8 m round a box
+    # ... and past the guest no nearer than the 0.1 m the plan keeps off their body
+    x = [v + 2.2 for v in ran.trace["true_x"]]
+    y = [v + 3.19 for v in ran.trace["true_y"]]
+    least = min(math.hypot(a - 3, b - 3.52) for a, b in zip(x, y)) - 0.25 - 0.2
+    assert least >= 0.1
+
+
 def test_held_next_to_a_guest_with_no_way_round_steps_aside_then_goes_round(run, tmp_path):
     # a guest (0.28 m) steps in 0.35 m off the straight way of a 1.6 m room, 3 s after the
     # start, and the guard holds the robot beside them: every way round from where it stands
