@@ -441,8 +441,10 @@ class Navigate(MotionLeaf):
     ) -> tuple[list[tuple[float, float]] | None, PathPlanner]:
         """The first path (map frame) to one of the place's goals, up to ``TRIES``, that
         starts clear in the IR, by the first of :meth:`_planners` that has one (the map's
-        own tried wider first, ``WIDE_SPARE_M``); and the planner it came from (the first
-        one when none has a path)."""
+        own tried wider first, ``WIDE_SPARE_M``) -- but a path round the people seen that is
+        more than ``DETOUR_M`` longer than the map's own to its goal gives way to a shorter
+        one of the next planner, closer past them (``docs/navigation.md#close-past-people``);
+        and the planner it came from (the first one when none has a path)."""
         from waiterbt.nav.goals import goal_candidates
         from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
         from waiterbt.nav.planner import path_length
