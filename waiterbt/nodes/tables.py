@@ -588,7 +588,7 @@ class Deliver(Leaf):
         self.expect = 0  # glasses on the tray after the hand-over
         self.failed = False
         #: the ids of the waiting orders already weighed on a leg of this trip
-        self.weighed: set[int] = set()
+        self.weighed: set[str] = set()
         self.nav: Navigate | None = None
         self.shared: Navigate | None = None  # keeps the planner between stops
         self.setup_kwargs: dict[str, Any] = {}
