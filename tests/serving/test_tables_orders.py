@@ -442,3 +442,31 @@ def test_an_order_placed_during_a_trip_is_fetched_when_going_back_first_pays(run
     # (26.75 s against 20.4 s): the three orders' order-to-table times sum to 44.7 s, not 59.9
     assert handed["t3"][1] - handed["t3"][0] < 15.0
     assert total < 50.0
+
+
+@pytest.mark.parametrize("back", [True, False])
+def test_an_order_placed_just_after_the_robot_left_turns_it_back(run, tmp_path, back):
+    # one order for t2 (the far corner) at 1 s; the robot leaves with it at 2.35 s, and t1's
+    # order (by the bar) comes in at 4 s, on the first metres. Going on makes t1 wait for the
+    # drive to t2 and back (35.3 s from its order; 49.5 s summed, main 4553e15); turning back
+    # at once, loading and delivering t1 on the way to t2 gets t1's drinks there in 10.6 s
+    # and t2's in 27.65 s: 38.25 s summed
+    world = BAR_FIRST.split("orders:")[0] + (
+        "orders:\n  - {at: 1 s, table: t2, drinks: 1}\n  - {at: 4 s, table: t1, drinks: 1}\n"
+    )
+    (tmp_path / "room.yaml").write_text(world)
+    path = tmp_path / "m.yaml"
+    extra = "" if back else ", back_for_orders: false"
+    path.write_text(BAR_FIRST_MISSION.format(robot=ROBOT, extra=extra))
+    ran = run(str(path), seed=1)
+    s = ran.summary
+    assert s["collisions"] == 0 and not s["spilled"] and s["delivered_glasses_in_margin"]
+    every = [x for e in ran.trace["event"] if isinstance(e, str) for x in e.split(";")]
+    handed = {table: h - at for at, table, _, h in s["order_log"]}
+    delivered = [e.split(" to ")[1] for e in every if e.startswith("delivered ")]
+    if not back:
+        assert delivered == ["t2", "t1"] and handed["t1"] > 30.0
+        return
+    assert sum(e.startswith("deliver: back to the bar for 1 waiting (t1) before t2") for e in every)
+    assert delivered == ["t1", "t2"]
+    assert handed["t1"] < 15.0 and sum(handed.values()) < 42.0
