@@ -518,6 +518,10 @@ class Deliver(Leaf):
     the same estimates (:func:`back_first_gain`), and when going back pays it ends the trip
     there (SUCCESS): the trip's other orders keep their glasses on the tray and are waiting
     again, the oldest, for the next trip (``next_orders``; ``docs/serving.md#the-bar-as-a-stop``).
+    On a leg, when an order not weighed yet on this trip is waiting, it weighs turning back
+    at once against the better of going on (:func:`turn_back_gain`: finishing the trip, or
+    this stop's hand-over and then the choice above), and when turning back pays it comes to
+    rest and ends the trip there likewise (``docs/serving.md#turning-back-on-a-leg``).
 
     Commands: what ``navigate`` commands on the way (velocity intents along the path, a final
     stop on the goal), and a smooth stop at each table while the glasses are taken.
@@ -540,8 +544,8 @@ class Deliver(Leaf):
             "bool",
             None,
             True,
-            "after a hand-over, back to the bar first when orders wait and that gets drinks"
-            " to tables sooner",
+            "on a leg or after a hand-over, back to the bar first when orders wait and that"
+            " gets drinks to tables sooner",
         ),
         _NAV["gap"],
         _NAV["clearance"],
