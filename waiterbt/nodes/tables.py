@@ -593,6 +593,9 @@ class Deliver(Leaf):
         self.failed = False
         #: the ids of the waiting orders already weighed on a leg of this trip
         self.weighed: set[str] = set()
+        #: the ids of the orders whose trip ended at the bar for others, this run: an order
+        #: is put off for waiting ones once at most (else the oldest could starve)
+        self.put_off: set[str] = set()
         self.nav: Navigate | None = None
         self.shared: Navigate | None = None  # keeps the planner between stops
         self.setup_kwargs: dict[str, Any] = {}
@@ -607,6 +610,7 @@ class Deliver(Leaf):
         self.shared = None
         self.book = None
         self.spots = {}
+        self.put_off = set()
 
     def _navigate(self, table: str) -> Navigate:
         nav = Navigate(f"{self.name} to {table}", table, **self.nav_params)
@@ -722,6 +726,8 @@ class Deliver(Leaf):
             return False
         first = self.at_stop if on_leg else self.at_stop + 1
         trip = [o for _, orders in self.stops[first:] for o in orders]
+        if any(o.id in self.put_off for o in trip):
+            return False  # put off once already: this trip goes on
         new = joining_orders(bb, self.book, run, trip)
         if on_leg and not {o.id for o in new} - self.weighed:
             return False  # nothing new since the last look (a hand-over's): the same answer
@@ -745,6 +751,7 @@ class Deliver(Leaf):
             gain = back_first_gain(times, *args)
         if gain <= 0.0:
             return False
+        self.put_off |= {o.id for o in trip}
         run.emit(
             f"deliver: back to the bar for {len(new)} waiting "
             f"({', '.join(dict.fromkeys(o.table for o in new))}) before "
