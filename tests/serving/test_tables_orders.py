@@ -470,3 +470,27 @@ def test_an_order_placed_just_after_the_robot_left_turns_it_back(run, tmp_path, 
     assert sum(e.startswith("deliver: back to the bar for 1 waiting (t1) before t2") for e in every)
     assert delivered == ["t1", "t2"]
     assert handed["t1"] < 15.0 and sum(handed.values()) < 42.0
+
+
+def test_an_order_is_put_off_for_waiting_ones_once_at_most(run, tmp_path):
+    # as above, and t3's order (by the bar) comes in at 16 s, when the robot has handed t1 its
+    # drinks and is on its way to t2 again. Going back a second time would be sooner summed
+    # (18 s by the estimate: t3 11 s from its order), but t2's order, put off once already,
+    # would wait 37.2 s; it goes on: t2 27.65 s from its order, t3 after it (29 s)
+    world = BAR_FIRST.split("orders:")[0] + (
+        "orders:\n  - {at: 1 s, table: t2, drinks: 1}\n  - {at: 4 s, table: t1, drinks: 1}\n"
+        "  - {at: 16 s, table: t3, drinks: 1}\n"
+    )
+    (tmp_path / "room.yaml").write_text(world)
+    path = tmp_path / "m.yaml"
+    path.write_text(BAR_FIRST_MISSION.format(robot=ROBOT, extra=""))
+    ran = run(str(path), seed=1)
+    s = ran.summary
+    assert s["collisions"] == 0 and not s["spilled"] and s["delivered_glasses_in_margin"]
+    every = [x for e in ran.trace["event"] if isinstance(e, str) for x in e.split(";")]
+    backs = [e for e in every if e.startswith("deliver: back to the bar")]
+    assert backs == ["deliver: back to the bar for 1 waiting (t1) before t2 (12 s sooner)"]
+    delivered = [e.split(" to ")[1] for e in every if e.startswith("delivered ")]
+    assert delivered == ["t1", "t2", "t3"]
+    handed = {table: h - at for at, table, _, h in s["order_log"]}
+    assert handed["t2"] < 30.0
