@@ -130,10 +130,6 @@ def test_turning_back_on_the_first_leg_pays_when_the_bar_is_near_and_the_table_f
     times = [[0, 2, 18, 0], [0, 0, 20, 5], [0, 20, 0, 22], [0, 5, 22, 0]]
     got = turn_back_gain(times, 0, [1.0, 0.0], [0.0, 1.0], [3.0, 0.0], [0.0, 3.0], 6.0)
     assert got == pytest.approx(76.0 - 57.0)
-    # coming to rest first costs both orders 4 s more each: 57 + 8 = 65 s; 10 s: 77 s, no gain
-    for stop_s, gain in ((4.0, 76.0 - 65.0), (10.0, 76.0 - 77.0)):
-        got = turn_back_gain(times, 0, [1.0, 0.0], [0.0, 1.0], [3.0, 0.0], [0.0, 3.0], 6.0, stop_s)
-        assert got == pytest.approx(gain)
 
 
 def test_turning_back_waits_for_the_stop_just_ahead_when_that_is_sooner():

@@ -489,7 +489,7 @@ def test_an_order_is_put_off_for_waiting_ones_once_at_most(run, tmp_path):
     assert s["collisions"] == 0 and not s["spilled"] and s["delivered_glasses_in_margin"]
     every = [x for e in ran.trace["event"] if isinstance(e, str) for x in e.split(";")]
     backs = [e for e in every if e.startswith("deliver: back to the bar")]
-    assert len(backs) == 1 and backs[0].startswith("deliver: back to the bar for 1 waiting (t1)")
+    assert backs == ["deliver: back to the bar for 1 waiting (t1) before t2 (12 s sooner)"]
     delivered = [e.split(" to ")[1] for e in every if e.startswith("delivered ")]
     assert delivered == ["t1", "t2", "t3"]
     handed = {table: h - at for at, table, _, h in s["order_log"]}

@@ -253,20 +253,16 @@ def turn_back_gain(
     service_tray_s: Sequence[float],
     service_waiting_s: Sequence[float],
     load_s: float,
-    stop_s: float = 0.0,
 ) -> float:
     """On the way to table ``current`` (an index of ``on_tray``), with orders waiting at the
     bar: how much sooner, summed over the orders, the drinks reach their tables when the
     robot turns back to the bar now than with the better of going on -- finishing the trip
     first, or handing table ``current`` its drinks and then choosing between the two plans of
     :func:`back_first_gain` there (s; > 0: turning back now pays). The arguments are those
-    of :func:`back_first_gain`, and ``stop_s``: what turning back costs before the drive to
-    the bar starts, every order waiting for it (coming to rest from the leg's speed, and
-    driving back the way rolled meanwhile)."""
+    of :func:`back_first_gain`."""
     finish_first, back_now = plan_costs(
         times, on_tray, waiting, service_tray_s, service_waiting_s, load_s
     )
-    back_now += (sum(on_tray) + sum(waiting)) * stop_s
     c = current + 2
     there_s = times[0][c] + service_tray_s[current]
     # from table ``current``, its orders handed over: the same two plans, point 0 that table
@@ -750,9 +746,7 @@ class Deliver(Leaf):
             load_s * max(sum(o.drinks for o in trip + new) - (glasses_on_tray(run) or 0), 0),
         )
         if on_leg:  # against going on, and against turning back after this stop
-            gain = turn_back_gain(
-                times, tables.index(self.stops[self.at_stop][0]), *args, self._stop_s()
-            )
+            gain = turn_back_gain(times, tables.index(self.stops[self.at_stop][0]), *args)
         else:
             gain = back_first_gain(times, *args)
         if gain <= 0.0:
@@ -764,18 +758,6 @@ class Deliver(Leaf):
             f"{', '.join(t for t, _ in self.stops[first:])} ({gain:.0f} s sooner)"
         )
         return True
-
-    def _stop_s(self) -> float:
-        """What coming to rest from the present speed costs a turn back (s): the stop's
-        time (``v / accel + accel / jerk``) and the drive back over the way it rolls
-        (half of ``v`` over that time), at the mission's speed."""
-        run = self.run
-        limits = run.engine.limits
-        v = math.hypot(*run.motion.velocity)
-        if v <= 1e-9:
-            return 0.0
-        stop_s = v / limits.accel + limits.accel / limits.jerk
-        return stop_s + v * stop_s / 2.0 / limits.speed
 
     def _defer(self) -> bool:
         """Put the current stop, whose leg failed, after the other stops still to visit
