@@ -8,13 +8,7 @@ import math
 import numpy as np
 import pytest
 
-from waiterbt.nodes.tables import (
-    back_first_gain,
-    latency,
-    stop_order,
-    take_orders,
-    turn_back_gain,
-)
+from waiterbt.nodes.tables import back_first_gain, latency, stop_order, take_orders
 from waiterbt.world.orders import Order
 
 
@@ -119,33 +113,3 @@ def test_the_bar_first_serves_a_table_with_orders_on_the_tray_and_waiting_in_one
     # the bar first: loaded at 11 s, A at 11 + 25 + 6 = 42 s for both orders: 84 s
     got = back_first_gain(times, [1.0], [1.0], [3.0], [3.0], 6.0)
     assert got == pytest.approx(105.0 - 84.0)
-
-
-def test_turning_back_on_the_first_leg_pays_when_the_bar_is_near_and_the_table_far():
-    # points: 0 the robot, 2 s out of the bar (1); A (2) 18 s ahead, one order on the tray;
-    # B (3) by the bar, one order waiting. Going on: A at 18 + 3 = 21 s, back at 41 s,
-    # loaded at 47 s, B at 55 s: 76 s (handing A its drinks and then choosing gives the same:
-    # no stop is left). Turning back: loaded at 2 + 6 = 8 s, B at 16 s, A at 16 + 22 + 3 =
-    # 41 s: 57 s
-    times = [[0, 2, 18, 0], [0, 0, 20, 5], [0, 20, 0, 22], [0, 5, 22, 0]]
-    got = turn_back_gain(times, 0, [1.0, 0.0], [0.0, 1.0], [3.0, 0.0], [0.0, 3.0], 6.0)
-    assert got == pytest.approx(76.0 - 57.0)
-
-
-def test_turning_back_waits_for_the_stop_just_ahead_when_that_is_sooner():
-    # points: 0 the robot, 1 the bar, A (2) 4 s ahead and C (3) far, one order each on the
-    # tray, B (4) by the bar, one order waiting. Finishing first: A at 7 s, C at 32 s, back at
-    # 57 s, loaded at 63 s, B at 70 s: 109 s. Turning back now: loaded at 12 s, then B at 19
-    # s, A at 31 s, C at 56 s: 3 x 12 + 7 + 19 + 44 = 106 s -- better than finishing first
-    # (what back_first_gain weighs, +3 s), but A's drinks first and then back: A at 7 s,
-    # loaded at 7 + 8 + 6 = 21 s, B at 28 s, C at 28 + 24 + 3 = 55 s: 90 s. So not now
-    times = [
-        [0, 6, 4, 25, 9],
-        [0, 0, 8, 25, 4],
-        [0, 8, 0, 22, 9],
-        [0, 25, 22, 0, 24],
-        [0, 4, 9, 24, 0],
-    ]
-    args = ([1.0, 1.0, 0.0], [0.0, 0.0, 1.0], [3.0, 3.0, 0.0], [0.0, 0.0, 3.0], 6.0)
-    assert back_first_gain(times, *args) == pytest.approx(109.0 - 106.0)
-    assert turn_back_gain(times, 0, *args) == pytest.approx(90.0 - 106.0)

@@ -195,23 +195,6 @@ def back_first_gain(
     on the tray, and waiting at the bar; ``service_*_s[k]``: their hand-over times; ``load_s``:
     filling the waiting orders' glasses. Both plans are costed as ``deliver`` orders a trip
     (:func:`stop_order`), what the orders had already waited left out (no plan changes it)."""
-    finish_first, back_first = plan_costs(
-        times, on_tray, waiting, service_tray_s, service_waiting_s, load_s
-    )
-    return finish_first - back_first
-
-
-def plan_costs(
-    times: Sequence[Sequence[float]],
-    on_tray: Sequence[float],
-    waiting: Sequence[float],
-    service_tray_s: Sequence[float],
-    service_waiting_s: Sequence[float],
-    load_s: float,
-) -> tuple[float, float]:
-    """The two plans of :func:`back_first_gain` (same arguments), each costed by the sum over
-    the orders of the time from now to their drinks handed over: (finish the trip first,
-    the bar first)."""
     n = len(on_tray)
     tray = [k for k in range(n) if on_tray[k] > 0]
     wait = [k for k in range(n) if waiting[k] > 0]
@@ -242,43 +225,7 @@ def plan_costs(
         [service_tray_s[k] + service_waiting_s[k] for k in both],
     )
     back_first = (sum(on_tray) + sum(waiting)) * (times[0][1] + load_s) + cost_both
-    return finish_first, back_first
-
-
-def turn_back_gain(
-    times: Sequence[Sequence[float]],
-    current: int,
-    on_tray: Sequence[float],
-    waiting: Sequence[float],
-    service_tray_s: Sequence[float],
-    service_waiting_s: Sequence[float],
-    load_s: float,
-) -> float:
-    """On the way to table ``current`` (an index of ``on_tray``), with orders waiting at the
-    bar: how much sooner, summed over the orders, the drinks reach their tables when the
-    robot turns back to the bar now than with the better of going on -- finishing the trip
-    first, or handing table ``current`` its drinks and then choosing between the two plans of
-    :func:`back_first_gain` there (s; > 0: turning back now pays). The arguments are those
-    of :func:`back_first_gain`."""
-    finish_first, back_now = plan_costs(
-        times, on_tray, waiting, service_tray_s, service_waiting_s, load_s
-    )
-    c = current + 2
-    there_s = times[0][c] + service_tray_s[current]
-    # from table ``current``, its orders handed over: the same two plans, point 0 that table
-    points = [c, 1, *(k + 2 for k in range(len(on_tray)) if k != current)]
-    sub = [[times[a][b] for b in points] for a in points]
-    rest = [k for k in range(len(on_tray)) if k != current]
-    after = plan_costs(
-        sub,
-        [on_tray[k] for k in rest],
-        [waiting[k] for k in rest],
-        [service_tray_s[k] for k in rest],
-        [service_waiting_s[k] for k in rest],
-        load_s,
-    )
-    go_on_first = (sum(on_tray) + sum(waiting)) * there_s + min(after)
-    return min(finish_first, go_on_first) - back_now
+    return finish_first - back_first
 
 
 # --- the nodes ----------------------------------------------------------------------------------
@@ -518,10 +465,6 @@ class Deliver(Leaf):
     the same estimates (:func:`back_first_gain`), and when going back pays it ends the trip
     there (SUCCESS): the trip's other orders keep their glasses on the tray and are waiting
     again, the oldest, for the next trip (``next_orders``; ``docs/serving.md#the-bar-as-a-stop``).
-    On a leg, when an order not weighed yet on this trip is waiting, it weighs turning back
-    at once against the better of going on (:func:`turn_back_gain`: finishing the trip, or
-    this stop's hand-over and then the choice above), and when turning back pays it comes to
-    rest and ends the trip there likewise (``docs/serving.md#turning-back-on-a-leg``).
 
     Commands: what ``navigate`` commands on the way (velocity intents along the path, a final
     stop on the goal), and a smooth stop at each table while the glasses are taken.
@@ -544,8 +487,8 @@ class Deliver(Leaf):
             "bool",
             None,
             True,
-            "on a leg or after a hand-over, back to the bar first when orders wait and that"
-            " gets drinks to tables sooner",
+            "after a hand-over, back to the bar first when orders wait and that gets drinks"
+            " to tables sooner",
         ),
         _NAV["gap"],
         _NAV["clearance"],
@@ -591,11 +534,6 @@ class Deliver(Leaf):
         self.until_s = 0.0
         self.expect = 0  # glasses on the tray after the hand-over
         self.failed = False
-        #: the ids of the waiting orders already weighed on a leg of this trip
-        self.weighed: set[str] = set()
-        #: the ids of the orders whose trip ended at the bar for others, this run: an order
-        #: is put off for waiting ones once at most (else the oldest could starve)
-        self.put_off: set[str] = set()
         self.nav: Navigate | None = None
         self.shared: Navigate | None = None  # keeps the planner between stops
         self.setup_kwargs: dict[str, Any] = {}
@@ -610,7 +548,6 @@ class Deliver(Leaf):
         self.shared = None
         self.book = None
         self.spots = {}
-        self.put_off = set()
 
     def _navigate(self, table: str) -> Navigate:
         nav = Navigate(f"{self.name} to {table}", table, **self.nav_params)
@@ -634,7 +571,6 @@ class Deliver(Leaf):
         self.at_stop = 0
         self.tried = {}
         self.failed = False
-        self.weighed = set()
         self.nav = None
         if not tables:
             return
@@ -651,8 +587,7 @@ class Deliver(Leaf):
         from waiterbt.nav.planner import path_length
 
         run = self.run
-        # the map's planner is the same for every goal: a leg under way lends its own
-        probe = self.nav if self.nav is not None else self._navigate(places[0])
+        probe = self._navigate(places[0])
         planner = probe.planner_static()
         nav_map = probe.nav_map
         here = nav_map.to_map(run.pose())
@@ -712,50 +647,39 @@ class Deliver(Leaf):
             lengths.append(path_length(path) if path is not None else math.inf)
         return spot if lengths[0] <= lengths[1] + PREFER_EXTRA_M else None
 
-    def _back_first(self, on_leg: bool = False) -> bool:
-        """After a hand-over with stops still to visit (or, ``on_leg``, on the way to the
-        current stop when an order not weighed yet is waiting): do the orders waiting at the
-        bar that fit on the tray get their drinks sooner, summed with the trip's remaining
-        orders, if the robot goes back to load them now (:func:`back_first_gain`)? Emits the
-        decision when it is yes."""
+    def _back_first(self) -> bool:
+        """After a hand-over with stops still to visit: do the orders waiting at the bar that
+        fit on the tray get their drinks sooner, summed with the trip's remaining orders, if
+        the robot goes back to load them now (:func:`back_first_gain`)? Emits the decision
+        when it is yes."""
         run = self.run
         if self.book is None:
             self.book = order_book(run)
         bb = self.blackboard
         if self.book is None or run.robot.tray.glasses is None:
             return False
-        first = self.at_stop if on_leg else self.at_stop + 1
-        trip = [o for _, orders in self.stops[first:] for o in orders]
-        if any(o.id in self.put_off for o in trip):
-            return False  # put off once already: this trip goes on
+        trip = [o for _, orders in self.stops[self.at_stop + 1 :] for o in orders]
         new = joining_orders(bb, self.book, run, trip)
-        if on_leg and not {o.id for o in new} - self.weighed:
-            return False  # nothing new since the last look (a hand-over's): the same answer
-        self.weighed |= {o.id for o in new}
         if not new:
             return False
         tables = list(dict.fromkeys([o.table for o in trip] + [o.table for o in new]))
         times = self._times(["bar", *tables])
         per_glass = self.seconds_per_glass
         load_s = bb.get(LOAD_KEY) if bb.exists(LOAD_KEY) else LOAD_S_PER_GLASS
-        args = (
+        gain = back_first_gain(
+            times,
             [float(sum(o.table == t for o in trip)) for t in tables],
             [float(sum(o.table == t for o in new)) for t in tables],
             [per_glass * sum(o.drinks for o in trip if o.table == t) for t in tables],
             [per_glass * sum(o.drinks for o in new if o.table == t) for t in tables],
             load_s * max(sum(o.drinks for o in trip + new) - (glasses_on_tray(run) or 0), 0),
         )
-        if on_leg:  # against going on, and against turning back after this stop
-            gain = turn_back_gain(times, tables.index(self.stops[self.at_stop][0]), *args)
-        else:
-            gain = back_first_gain(times, *args)
         if gain <= 0.0:
             return False
-        self.put_off |= {o.id for o in trip}
         run.emit(
             f"deliver: back to the bar for {len(new)} waiting "
             f"({', '.join(dict.fromkeys(o.table for o in new))}) before "
-            f"{', '.join(t for t, _ in self.stops[first:])} ({gain:.0f} s sooner)"
+            f"{', '.join(t for t, _ in self.stops[self.at_stop + 1 :])} ({gain:.0f} s sooner)"
         )
         return True
 
@@ -782,20 +706,8 @@ class Deliver(Leaf):
         run = self.run
         table, orders = self.stops[self.at_stop]
         drinks = sum(o.drinks for o in orders)
-        if self.phase == "back":  # turned back for waiting orders: to rest, then done
-            run.engine.stop("smooth")
-            if run.moving():
-                return Status.RUNNING
-            return Status.FAILURE if self.failed else Status.SUCCESS
         if self.phase == "go":
             assert self.nav is not None
-            if self.back_for_orders and not run.guard.hold.held and self._back_first(True):
-                # the bar first, from here: stop, and the trip ends at rest; its orders keep
-                # their glasses and are waiting again, the oldest (next_orders)
-                self.nav.stop(Status.INVALID)
-                self.phase = "back"
-                run.engine.stop("smooth")
-                return Status.RUNNING
             self.nav.tick_once()
             status = self.nav.status
             if status == Status.RUNNING:
