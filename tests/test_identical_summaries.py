@@ -13,6 +13,8 @@ from pathlib import Path
 
 import pytest
 
+import waiterbt.kernel as kernel
+
 ROOT = Path(__file__).resolve().parent.parent
 RECORDED = ROOT / "tests" / "data" / "summaries_60s.json"
 
@@ -38,10 +40,27 @@ def test_the_recorded_file_has_every_shipped_mission_on_every_seed():
     )
 
 
+@pytest.fixture(params=["python", "numba"])
+def path(request, monkeypatch):
+    """The simulator's arithmetic on one path for the whole test: the NumPy/plain-float
+    fallback (``python``) or the compiled kernel (``numba``, the ``fast`` extra, which the
+    ``test`` extra installs), whichever ``WAITERBT_KERNEL`` says -- so the README's one test
+    command holds both to the same recorded summaries (docs/benchmarks.md)."""
+    if request.param == "numba":
+        compiled = pytest.importorskip("waiterbt.kernel.compiled")
+        monkeypatch.setattr(kernel, "KERNEL", compiled)
+    else:
+        monkeypatch.setattr(kernel, "KERNEL", None)
+    monkeypatch.setattr(kernel, "NAME", request.param)
+    monkeypatch.setattr(kernel, "pending", False)  # auto must not switch paths mid-run
+    return request.param
+
+
 @pytest.mark.parametrize("mission", MISSIONS)
-def test_every_shipped_mission_summary_is_the_recorded_one(mission):
-    """One mission's ten seeds (a test per mission, so that pytest-xdist's workers share
-    them out), through bench/summaries.py's own ``summaries``."""
+def test_every_shipped_mission_summary_is_the_recorded_one(mission, path):
+    """One mission's ten seeds (a test per mission and path, so that pytest-xdist's workers
+    share them out), through bench/summaries.py's own ``summaries``."""
+    assert path == kernel.NAME
     bench = _bench()
     bench.missions = lambda: [ROOT / "missions" / mission]
     recorded = {
