@@ -37,9 +37,14 @@ def test_evening_shows_every_node_and_the_run_moves(viewer, page):
     drawn = page.locator("#nodes .node .name").all_text_contents()
     assert drawn == names  # every node, in the tree's order
     first = page.evaluate("window.waiterbtView.S.frames.at(-1).pose")
-    before = _statuses(page)
-    page.wait_for_timeout(2500)
-    after = _statuses(page)
+    before = after = _statuses(page)
+    # the evening's statuses change within seconds, but a leg can hold them for 10 s of the
+    # run: look every 0.25 s for up to 10 s (40 s of the run at --speed 4)
+    for _ in range(40):
+        page.wait_for_timeout(250)
+        after = _statuses(page)
+        if after != before:
+            break
     moved = page.evaluate("window.waiterbtView.S.frames.at(-1).pose")
     assert moved != first  # the robot moves
     assert before != after  # node statuses change as it ticks
