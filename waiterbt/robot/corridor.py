@@ -144,7 +144,7 @@ class Corridor:
         # the ray t (cos d, sin d) meets the circle of radius R centred at (r, R) (the
         # edge along x) where t^2 - 2 t (r cos d + R sin d) + r^2 = 0: the nearer root
         a = r * cos_d + PERSON_RADIUS_M * sin_d
-        return r * r / (a + math.sqrt(max(a * a - r * r, 0.0)))
+        return min(r, r * r / (a + math.sqrt(max(a * a - r * r, 0.0))))  # never farther
 
     def _points(
         self, i: int, r: float, wide: bool, ranges: Sequence[float] = ()
