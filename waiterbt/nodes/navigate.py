@@ -478,7 +478,7 @@ class Navigate(MotionLeaf):
                 length = path_length(path)
                 if detour is not None:
                     return (path, planner) if length < detour[2] else detour[:2]
-                if planner is not static:
+                if planner is not static and _may_be_detour(here, path):
                     direct = static.plan(here, path[-1])
                     if direct is not None and length - path_length(direct) > DETOUR_M:
                         detour = (path, planner, length)
@@ -728,7 +728,7 @@ class Navigate(MotionLeaf):
         from waiterbt.nav.planner import path_length
 
         static = self.planner_static()
-        if planner is static:
+        if planner is static or not _may_be_detour(here, path):
             self.detour_since = None
             return False
         direct = static.plan(here, path[-1])
@@ -954,6 +954,16 @@ class Navigate(MotionLeaf):
         if isinstance(self.to, str):
             return self.to
         return f"({self.to[0]:g} {self.to[1]:g})"  # no comma: trace events are CSV fields
+
+
+def _may_be_detour(here: tuple[float, float], path: list[tuple[float, float]]) -> bool:
+    """Can ``path`` (from ``here``) be more than ``DETOUR_M`` longer than the map's own path
+    to its end? Not when it is no more than that longer than the straight line there: the
+    map's path (from ``here`` to the same end) is never shorter than the straight line, so
+    the map's planner need not be asked (one plan fewer per replan, the same decisions)."""
+    from waiterbt.nav.planner import path_length
+
+    return path_length(path) - math.dist(here, path[-1]) > DETOUR_M - 1e-9
 
 
 def _nearest_on(place: Shape, p: tuple[float, float]) -> tuple[float, float]:
