@@ -490,3 +490,59 @@ def test_held_next_to_a_guest_with_no_way_round_steps_aside_then_goes_round(run,
     assert "navigate: held: a step aside offered" in events
     assert not any("blocked for" in e for e in events)
     assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 1
+
+
+def test_a_short_way_round_people_is_not_compared_with_the_maps_own_path(
+    run, tmp_path, monkeypatch
+):
+    # the detour check compares a way round the people seen with the map's own path to the
+    # same goal; the map's path is never shorter than the straight line, so a way round no
+    # more than DETOUR_M longer than that line cannot be a detour, and the map's planner is
+    # not asked (one plan fewer per replan). Before, every plan round a guest planned the
+    # map's path once more in _plan and once more in _wait_out_detour. The run is the narrow
+    # room above: the same course, home, no e-stop
+    from waiterbt.nav.planner import PathPlanner
+    from waiterbt.nodes.navigate import DETOUR_M, Navigate
+
+    calls: list[object] = []  # the planners asked for a path inside the detour check
+    asked = []  # the map's own planner asked while a way round the guest was planned
+    extras = []  # each way round the guest: its length over the straight line (m)
+    plan, plan_people, wait = PathPlanner.plan, Navigate._plan, Navigate._wait_out_detour
+
+    def counted_plan(self, a, b):
+        calls.append(self)
+        return plan(self, a, b)
+
+    def counted(nav, fn, *args):
+        calls.clear()
+        out = fn(nav, *args)
+        return out, [c for c in calls if c is nav.planner]  # the map's own, not the wider
+
+    def checked_plan(self, *args):
+        (path, planner), mine = counted(self, plan_people, *args)
+        if path is not None and planner.extra:  # planned round the guest
+            asked.extend(mine)
+            extras.append(
+                sum(math.dist(a, b) for a, b in zip(path, path[1:])) - math.dist(path[0], path[-1])
+            )
+        return path, planner
+
+    def checked_wait(self, planner, here, path):
+        out, mine = counted(self, wait, planner, here, path)
+        if planner.extra:
+            asked.extend(mine)
+        return out
+
+    monkeypatch.setattr(PathPlanner, "plan", counted_plan)
+    monkeypatch.setattr(Navigate, "_plan", checked_plan)
+    monkeypatch.setattr(Navigate, "_wait_out_detour", checked_wait)
+    world = tmp_path / "narrow.yaml"
+    world.write_text(
+        "room: {width: 6, height: 1.45}\nrobot: {start: [0.7, 0.75]}\n"
+        "guests:\n  - stand: {at: [3, 0.35], radius: 0.25}\n"
+    )
+    ran = run(mission(tmp_path, "navigate: {to: [5.3, 0.75]}", world, duration=60), seed=0)
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 0
+    assert extras and all(extra <= DETOUR_M for extra in extras)  # short ways round the guest
+    assert not asked  # ... none of them compared with the map's own path
