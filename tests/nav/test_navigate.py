@@ -280,28 +280,6 @@ def test_people_in_the_short_way_are_waited_for_before_a_long_way_round(run, tmp
     assert s["distance_m"] < 3.5  # the straight 3 m, not the 6.4 m round the boxes
 
 
-def test_a_walker_in_the_short_way_is_waited_for_long_enough_to_pass(run, tmp_path):
-    # the same gap, the guest in it for 12 s (a walker crossing the short way, or a guest who
-    # steps back out of it). The robot sets off, stops short of the guest and at 7.1 s finds
-    # the way round the boxes 3.4 m longer again: before, it waited 3 s and set off round
-    # the boxes at 10.1 s (6.5 m in 33.7 s); now it waits up to DETOUR_WAIT_S (10 s) and
-    # takes the straight way once the guest has gone (crowded generated restaurants 16 and
-    # 40 of bench/navigate_rooms.py, docs/benchmarks.md)
-    world = tmp_path / "gap12.yaml"
-    world.write_text(
-        "room: {width: 7, height: 6}\nrobot: {start: [2, 3]}\n"
-        "objects:\n  - box: {at: [3, 4.8], size: [0.4, 2.4]}\n"
-        "  - box: {at: [3, 1.65], size: [0.4, 1.5]}\n"
-        "guests:\n  - stand: {at: [3, 3.3], radius: 0.25, leave: 12 s}\n"
-    )
-    ran = run(mission(tmp_path, "navigate: {to: [5, 3]}", world, duration=60))
-    s = ran.summary
-    assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 0
-    events = [e for e in ran.trace["event"] if e]
-    assert any("navigate: people in the way to (5 3); waiting" in e for e in events)
-    assert s["distance_m"] < 3.5  # the straight 3 m, not the 6.4 m round the boxes
-
-
 STUCK = """\
 mission: stuck
 duration: 60

@@ -46,12 +46,9 @@ CLOSE_BACK_MAX_M = 0.1
 #: ... measured by the sensor facing the place, if one is within this of the line to it (deg)
 FACING_DEG = 25.0
 #: a path round the people seen that is this much longer than the map's own path to the same
-#: goal (m) is taken only after waiting ``DETOUR_WAIT_S`` (s) for them to move out of the way:
-#: 10 s, time for a walker to cross the short way (with 3 s, crowded generated restaurants 16
-#: and 40 of ``bench/navigate_rooms.py`` went round the room after a walker and failed;
-#: docs/navigation.md#following-a-path-waiterbtnavfollowpy)
+#: goal (m) is taken only after waiting ``DETOUR_WAIT_S`` (s) for them to move out of the way
 DETOUR_M = 2.0
-DETOUR_WAIT_S = 10.0
+DETOUR_WAIT_S = 3.0
 #: started again by an e-stop within this (m) of where the last start was, navigate is stuck
 #: among people: it waits at rest before it moves again, twice as long each time from
 #: ``STUCK_WAIT_S`` up to ``STUCK_WAIT_MAX_S`` (s), and fails once it has been stuck so for
