@@ -142,19 +142,30 @@ def load_world_orders():
     return (FixedOrder(0.0, "t1", 2), FixedOrder(0.0, "t2", 1))
 
 
-MISSION = """\
-mission: t
-duration: 150
-limits: {{speed: 0.3, accel: 0.3, jerk: 0.5}}
-robot: {robot}
-world: room.yaml
-tree:
-  sequence:
-    - navigate: {{to: bar}}
-    - next_orders: {{wait_for: 10 s}}
-    - load: {{seconds_per_glass: 2 s}}
-    - deliver: {{seconds_per_glass: 1 s}}
-"""
+def trip(
+    next_orders: str = "next_orders",
+    load: str = "2 s",
+    deliver: str = "{seconds_per_glass: 1 s}",
+    indent: int = 4,
+) -> str:
+    """One trip's four steps of a mission's tree: to the bar, orders, load, deliver."""
+    steps = ("navigate: {to: bar}", next_orders, f"load: {{seconds_per_glass: {load}}}")
+    return "".join(f"{' ' * indent}- {step}\n" for step in (*steps, f"deliver: {deliver}"))
+
+
+def mission_file(tmp_path: Path, tree: str, duration: int = 150, emergency: bool = False) -> Path:
+    """A table-service mission in ``tmp_path`` on its ``room.yaml``: ``tree`` under ``tree:``."""
+    limits = "speed: 0.3, accel: 0.3, jerk: 0.5"
+    limits += ", emergency: {accel: 1.0, jerk: 5.0}" if emergency else ""
+    path = tmp_path / "m.yaml"
+    path.write_text(
+        f"mission: t\nduration: {duration}\nlimits: {{{limits}}}\nrobot: {ROBOT}\n"
+        f"world: room.yaml\ntree:\n{tree}"
+    )
+    return path
+
+
+ONE_TRIP = "  sequence:\n" + trip("next_orders: {wait_for: 10 s}")
 
 
 def test_a_short_tables_mission_delivers_every_order(run, tmp_path):
@@ -163,9 +174,7 @@ def test_a_short_tables_mission_delivers_every_order(run, tmp_path):
         "  - {at: 1 s, table: t1, drinks: 2}\n  - {at: 2 s, table: t2, drinks: 1}\n"
         "  - {at: 5 min, table: t2, drinks: 1}",  # after the run: never placed
     )
-    path = tmp_path / "m.yaml"
-    path.write_text(MISSION.format(robot=ROBOT))
-    ran = run(str(path), seed=1)
+    ran = run(str(mission_file(tmp_path, ONE_TRIP)), seed=1)
     s = ran.summary
     assert s["status"] == "success" and s["collisions"] == 0 and not s["spilled"]
     assert (s["orders"], s["orders_delivered"], s["drinks_delivered"]) == (2, 2, 3)
@@ -181,32 +190,14 @@ def test_a_short_tables_mission_delivers_every_order(run, tmp_path):
     assert any("delivered 1 to t2" in e for e in events)
 
 
-TWO_TRIPS = """\
-mission: t
-duration: 300
-limits: {{speed: 0.3, accel: 0.3, jerk: 0.5}}
-robot: {robot}
-world: room.yaml
-tree:
-  sequence:
-    - navigate: {{to: bar}}
-    - next_orders
-    - load: {{seconds_per_glass: 2 s}}
-    - deliver: {{seconds_per_glass: 1 s}}
-    - navigate: {{to: bar}}
-    - next_orders
-    - load: {{seconds_per_glass: 2 s}}
-    - deliver: {{seconds_per_glass: 1 s}}
-"""
+TWO_TRIPS = "  sequence:\n" + trip() + trip()
 
 
 def test_the_second_trip_loads_only_the_glasses_missing_at_the_bar(run, tmp_path):
     # 5 + 3 drinks do not fit on 6 places: t1's 5 go first, t2's 3 wait for the next trip,
     # when one glass is still on the tray and the bar staff fill 2 (2 s each)
     world_file(tmp_path, "  - {at: 1 s, table: t1, drinks: 5}\n  - {at: 2 s, table: t2, drinks: 3}")
-    path = tmp_path / "m.yaml"
-    path.write_text(TWO_TRIPS.format(robot=ROBOT))
-    ran = run(str(path), seed=2)
+    ran = run(str(mission_file(tmp_path, TWO_TRIPS, duration=300)), seed=2)
     s = ran.summary
     assert s["status"] == "success" and s["collisions"] == 0 and not s["spilled"]
     assert (s["orders_delivered"], s["drinks_delivered"], s["tray_glasses"]) == (2, 8, 0)
@@ -239,11 +230,8 @@ def test_a_table_out_of_reach_does_not_hold_up_the_next_tables_drinks(run, tmp_p
             orders="  - {at: 0 s, table: t1, drinks: 1}\n  - {at: 1 s, table: t2, drinks: 1}"
         )
     )
-    mission = MISSION.format(robot=ROBOT).replace("duration: 150", "duration: 240")
-    mission = mission.replace("- deliver: {seconds_per_glass: 1 s}", "- deliver: {tries: 2}")
-    path = tmp_path / "m.yaml"
-    path.write_text(mission)
-    ran = run(str(path), seed=1)
+    tree = "  sequence:\n" + trip("next_orders: {wait_for: 10 s}", deliver="{tries: 2}")
+    ran = run(str(mission_file(tmp_path, tree, duration=240)), seed=1)
     s = ran.summary
     assert s["collisions"] == 0 and not s["spilled"]
     every = [x for e in ran.trace["event"] if isinstance(e, str) for x in e.split(";")]
@@ -273,25 +261,6 @@ def test_the_ballroom_tables_robot_starts_at_its_station_by_the_bar(name):
     assert not bar.contains(world.start, radius + 0.3)  # ... and it stands clear of the bar
 
 
-JOIN = """\
-mission: t
-duration: 240
-limits: {{speed: 0.3, accel: 0.3, jerk: 0.5}}
-robot: {robot}
-world: room.yaml
-tree:
-  sequence:
-    - navigate: {{to: bar}}
-    - next_orders: {{wait_for: 10 s}}
-    - load: {{seconds_per_glass: 2 s}}
-    - deliver: {{seconds_per_glass: 1 s}}
-    - navigate: {{to: bar}}
-    - next_orders: {{wait_for: 90 s{single}}}
-    - load: {{seconds_per_glass: 5 s}}
-    - deliver: {{seconds_per_glass: 1 s}}
-"""
-
-
 @pytest.mark.parametrize("single", [False, True])
 def test_an_order_placed_while_the_glasses_are_filled_joins_the_trip(run, tmp_path, single):
     # the first trip empties the tray (6 glasses to t1); back at the bar the robot waits
@@ -303,9 +272,9 @@ def test_an_order_placed_while_the_glasses_are_filled_joins_the_trip(run, tmp_pa
         "  - {at: 1 s, table: t1, drinks: 6}\n  - {at: 80 s, table: t2, drinks: 2}\n"
         "  - {at: 84 s, table: t1, drinks: 1}",
     )
-    path = tmp_path / "m.yaml"
-    path.write_text(JOIN.format(robot=ROBOT, single=", max_tables: 1" if single else ""))
-    ran = run(str(path), seed=1)
+    second = "next_orders: {wait_for: 90 s" + (", max_tables: 1}" if single else "}")
+    tree = "  sequence:\n" + trip("next_orders: {wait_for: 10 s}") + trip(second, load="5 s")
+    ran = run(str(mission_file(tmp_path, tree, duration=240)), seed=1)
     s = ran.summary
     assert s["collisions"] == 0 and not s["spilled"]
     every = [x for e in ran.trace["event"] if isinstance(e, str) for x in e.split(";")]
@@ -336,25 +305,15 @@ orders:
   - {at: 60 s, table: t1, drinks: 1}
 """
 
-GUARDED_MISSION = """\
-mission: t
-duration: 100
-limits: {{speed: 0.3, accel: 0.3, jerk: 0.5, emergency: {{accel: 1.0, jerk: 5.0}}}}
-robot: {robot}
-world: room.yaml
-tree:
+GUARDED_TREE = """\
   repeat:
     child:
       selector:
-        - estop_guard: {{range: 0.3, mode: resume, clear_for: 1 s, hold_timeout: 5 s}}
+        - estop_guard: {range: 0.3, mode: resume, clear_for: 1 s, hold_timeout: 5 s}
         - force_success:
             child:
               sequence:
-                - navigate: {{to: bar}}
-                - next_orders: {{wait_for: 60 s}}
-                - load: {{seconds_per_glass: 2 s}}
-                - deliver: {{seconds_per_glass: 1 s}}
-"""
+""" + trip("next_orders: {wait_for: 60 s}", indent=16)
 
 
 def test_the_next_leg_to_a_table_heads_for_the_side_it_took_its_drinks_at(run, tmp_path):
@@ -363,9 +322,7 @@ def test_the_next_leg_to_a_table_heads_for_the_side_it_took_its_drinks_at(run, t
     # stop, 14 s from the order to the table (before: the guest's side again, stopped short
     # of them, 5 s waited, planned round: 22.3 s)
     (tmp_path / "room.yaml").write_text(GUARDED)
-    path = tmp_path / "m.yaml"
-    path.write_text(GUARDED_MISSION.format(robot=ROBOT))
-    ran = run(str(path), seed=1)
+    ran = run(str(mission_file(tmp_path, GUARDED_TREE, duration=100, emergency=True)), seed=1)
     s = ran.summary
     assert s["collisions"] == 0 and not s["spilled"]
     (at1, _, _, handed1), (at2, _, _, handed2) = s["order_log"]
@@ -396,22 +353,6 @@ orders:
   - {at: 5 s, table: t3, drinks: 1}
 """
 
-BAR_FIRST_MISSION = """\
-mission: t
-duration: 150
-limits: {{speed: 0.3, accel: 0.3, jerk: 0.5}}
-robot: {robot}
-world: room.yaml
-tree:
-  repeat:
-    child:
-      sequence:
-        - navigate: {{to: bar}}
-        - next_orders: {{wait_for: 30 s}}
-        - load: {{seconds_per_glass: 2 s}}
-        - deliver: {{seconds_per_glass: 1 s{extra}}}
-"""
-
 
 @pytest.mark.parametrize("back", [True, False])
 def test_an_order_placed_during_a_trip_is_fetched_when_going_back_first_pays(run, tmp_path, back):
@@ -420,10 +361,11 @@ def test_an_order_placed_during_a_trip_is_fetched_when_going_back_first_pays(run
     # back; after t1's hand-over the robot goes back to the bar, takes t3's order and
     # delivers t3 then t2 (before, and with back_for_orders: false: t2, bar, t3)
     (tmp_path / "room.yaml").write_text(BAR_FIRST)
-    path = tmp_path / "m.yaml"
     extra = "" if back else ", back_for_orders: false"
-    path.write_text(BAR_FIRST_MISSION.format(robot=ROBOT, extra=extra))
-    ran = run(str(path), seed=1)
+    deliver = f"{{seconds_per_glass: 1 s{extra}}}"
+    steps = trip("next_orders: {wait_for: 30 s}", deliver=deliver, indent=8)
+    tree = "  repeat:\n    child:\n      sequence:\n" + steps
+    ran = run(str(mission_file(tmp_path, tree)), seed=1)
     s = ran.summary
     assert s["collisions"] == 0 and not s["spilled"] and s["delivered_glasses_in_margin"]
     every = [x for e in ran.trace["event"] if isinstance(e, str) for x in e.split(";")]

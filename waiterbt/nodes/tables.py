@@ -31,7 +31,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from typing import Any
 
 from py_trees.common import Access, Status
@@ -77,26 +77,52 @@ def latency(
     return total
 
 
+def squared_waits(
+    order: Sequence[int],
+    times: Sequence[Sequence[float]],
+    ages_s: Sequence[Sequence[float]],
+    service_s: Sequence[float],
+) -> float:
+    """Sum over the orders of the square of their order-to-table time, visiting ``order``:
+    ``ages_s[k]`` are how long each order of stop ``k`` has waited already, and its time is
+    that plus the time of stop ``k``'s hand-over (``times`` and ``service_s`` as
+    :func:`latency`). The square weighs an order by how long it has waited: a minute more
+    costs an order that has waited three minutes three times what it costs one that has
+    waited one."""
+    t, here, total = 0.0, 0, 0.0
+    for k in order:
+        t += times[here][k + 1] + service_s[k]
+        total += sum((age + t) ** 2 for age in ages_s[k])
+        here = k + 1
+    return total
+
+
 def stop_order(
     times: Sequence[Sequence[float]],
     weights: Sequence[float],
     service_s: Sequence[float],
     exact_up_to: int = EXACT_STOPS,
+    ages_s: Sequence[Sequence[float]] | None = None,
 ) -> tuple[int, ...]:
-    """The order of the stops that minimises :func:`latency`: exact (every permutation) up to
-    ``exact_up_to`` stops; beyond, from each stop as the first a greedy tour improved by 2-opt
-    and relocation, the best kept (``tests/nodes/test_tables_stop_order.py`` states its gap)."""
+    """The order of the stops that minimises :func:`latency` -- or, given ``ages_s`` (per
+    stop, how long each of its orders has waited), :func:`squared_waits`: exact (every
+    permutation) up to ``exact_up_to`` stops; beyond, from each stop as the first a greedy
+    tour improved by 2-opt and relocation, the best kept (``tests/nodes/test_tables_stop_order.py``
+    states its gap)."""
+
+    def cost_of(p: Sequence[int]) -> float:
+        if ages_s is None:
+            return latency(p, times, weights, service_s)
+        return squared_waits(p, times, ages_s, service_s)
+
     n = len(weights)
     if n <= exact_up_to:
-        exact = min(
-            itertools.permutations(range(n)), key=lambda p: latency(p, times, weights, service_s)
-        )
-        return tuple(exact)
+        return tuple(min(itertools.permutations(range(n)), key=cost_of))
     best: list[int] | None = None
     best_cost = math.inf
     for first in range(n):  # a greedy tour from each first stop, each improved locally
-        tour = _improved(_greedy(first, times, weights, service_s), times, weights, service_s)
-        cost = latency(tour, times, weights, service_s)
+        tour = _improved(_greedy(first, times, weights, service_s), cost_of)
+        cost = cost_of(tour)
         if cost < best_cost - 1e-9:
             best, best_cost = tour, cost
     assert best is not None
@@ -120,15 +146,11 @@ def _greedy(
     return tour
 
 
-def _improved(
-    tour: list[int],
-    times: Sequence[Sequence[float]],
-    weights: Sequence[float],
-    service_s: Sequence[float],
-) -> list[int]:
-    """2-opt (reverse a stretch) and relocation (move one stop) until neither improves."""
+def _improved(tour: list[int], cost_of: Callable[[Sequence[int]], float]) -> list[int]:
+    """2-opt (reverse a stretch) and relocation (move one stop) until neither improves
+    ``cost_of``."""
     n = len(tour)
-    best_cost = latency(tour, times, weights, service_s)
+    best_cost = cost_of(tour)
     improved = True
     while improved:
         improved = False
@@ -140,7 +162,7 @@ def _improved(
             rest = tour[:i] + tour[i + 1 :]
             candidates += [rest[:j] + [tour[i]] + rest[j:] for j in range(n) if j != i]
         for cand in candidates:
-            cost = latency(cand, times, weights, service_s)
+            cost = cost_of(cand)
             if cost < best_cost - 1e-9:
                 tour, best_cost, improved = cand, cost, True
                 break
@@ -490,6 +512,14 @@ class Deliver(Leaf):
             "after a hand-over, back to the bar first when orders wait and that gets drinks"
             " to tables sooner",
         ),
+        Param(
+            "weigh_waits",
+            "bool",
+            None,
+            True,
+            "order the stops by the sum of the squares of the order-to-table times (an order"
+            " that has waited longer weighs more); false: by their sum",
+        ),
         _NAV["gap"],
         _NAV["clearance"],
         _NAV["corner_cut"],
@@ -504,6 +534,7 @@ class Deliver(Leaf):
         seconds_per_glass: float,
         tries: int,
         back_for_orders: bool,
+        weigh_waits: bool,
         gap: float,
         clearance: float,
         corner_cut: float,
@@ -514,6 +545,7 @@ class Deliver(Leaf):
         self.seconds_per_glass = seconds_per_glass
         self.tries = tries
         self.back_for_orders = back_for_orders
+        self.weigh_waits = weigh_waits
         self.book: OrderBook | None = None
         self.tried: dict[str, int] = {}  # table -> legs to it started on this trip
         self.nav_params: dict[str, Any] = {
@@ -612,7 +644,11 @@ class Deliver(Leaf):
         times = self._times(tables)
         weights = [float(len(by_table[t])) for t in tables]
         service = [self.seconds_per_glass * sum(o.drinks for o in by_table[t]) for t in tables]
-        return stop_order(times, weights, service)
+        if not self.weigh_waits:
+            return stop_order(times, weights, service)
+        now = self.run.clock.now()
+        ages = [[max(now - o.at_s, 0.0) for o in by_table[t]] for t in tables]
+        return stop_order(times, weights, service, ages_s=ages)
 
     def _go(self) -> None:
         self.phase = "go"
