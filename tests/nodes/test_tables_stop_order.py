@@ -8,7 +8,13 @@ import math
 import numpy as np
 import pytest
 
-from waiterbt.nodes.tables import back_first_gain, latency, stop_order, take_orders
+from waiterbt.nodes.tables import (
+    back_first_gain,
+    latency,
+    squared_waits,
+    stop_order,
+    take_orders,
+)
 from waiterbt.world.orders import Order
 
 
@@ -66,6 +72,41 @@ def test_up_to_four_stops_the_order_is_exact(stops, cases, seed):
         times, weights, service = random_case(rng, stops)
         got = latency(stop_order(times, weights, service), times, weights, service)
         assert got == pytest.approx(brute_force(times, weights, service))
+
+
+def test_two_stops_by_the_squares_of_the_waits_worked_by_hand():
+    # the bar at 0; table A 5 s away, an order that has waited 2 s; table B 8 s away, 4 s from
+    # A, an order that has waited 90 s; 1 s a hand-over. A first: A at 6 s, B at 11 s, so
+    # 8 + 101 s of waits, (8^2 + 101^2 = 10265); B first: B at 9 s, A at 14 s, 99 + 16 s
+    # (99^2 + 16^2 = 10057): B first, where the sum of the waits (109 against 115 s) and the
+    # plain stop order (6 + 11 = 17 s against 9 + 14 = 23 s from now) take A first
+    times = [[0, 5, 8], [0, 0, 4], [0, 4, 0]]
+    weights, service, ages = [1.0, 1.0], [1.0, 1.0], [[2.0], [90.0]]
+    assert squared_waits((0, 1), times, ages, service) == 8**2 + 101**2
+    assert squared_waits((1, 0), times, ages, service) == 99**2 + 16**2
+    assert stop_order(times, weights, service, ages_s=ages) == (1, 0)
+    assert stop_order(times, weights, service) == (0, 1)
+    # two orders at one stop count one square each
+    assert squared_waits((0,), [[0, 5]], [[2.0, 10.0]], [1.0]) == 8**2 + 16**2
+
+
+@pytest.mark.parametrize("stops", [3, 4, 6])
+def test_the_stop_order_by_the_squares_of_the_waits_against_brute_force(stops):
+    rng = np.random.default_rng(stops)
+    gaps = []
+    for _ in range(100 if stops < 6 else 60):
+        times, weights, service = random_case(rng, stops)
+        ages = [list(rng.uniform(0, 200, size=int(w))) for w in weights]
+        best = min(
+            squared_waits(p, times, ages, service) for p in itertools.permutations(range(stops))
+        )
+        got = squared_waits(stop_order(times, weights, service, ages_s=ages), times, ages, service)
+        assert got >= best - 1e-6
+        gaps.append(got / best - 1.0)
+    if stops <= 4:  # exact: every permutation
+        assert max(gaps) == pytest.approx(0.0, abs=1e-12)
+    else:  # the heuristic beyond 4 stops: measured optimal in all 60 of these cases
+        assert max(gaps) < 1e-9
 
 
 def test_next_orders_takes_the_oldest_that_fit_on_the_tray():

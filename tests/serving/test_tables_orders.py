@@ -384,3 +384,30 @@ def test_an_order_placed_during_a_trip_is_fetched_when_going_back_first_pays(run
     # (26.75 s against 20.4 s): the three orders' order-to-table times sum to 44.7 s, not 59.9
     assert handed["t3"][1] - handed["t3"][0] < 15.0
     assert total < 50.0
+
+
+@pytest.mark.parametrize("weigh", [True, False])
+def test_an_order_that_has_waited_long_is_taken_to_its_table_first(run, tmp_path, weigh):
+    # the robot stands at the bar until 73 s: t2's order has waited 72 s then, t1's (the
+    # nearer table) 3 s. By the sum of the order-to-table times t1 goes first (what the stop
+    # order did before, and does with weigh_waits: false): t2's drinks 84.35 s after its
+    # order, t1's 6.5 s; by the sum of their squares the order that has waited goes first:
+    # t2's 81.5 s, t1's 18.35 s
+    world_file(
+        tmp_path, "  - {at: 1 s, table: t2, drinks: 1}\n  - {at: 70 s, table: t1, drinks: 1}"
+    )
+    deliver = "{seconds_per_glass: 1 s" + ("}" if weigh else ", weigh_waits: false}")  # the default
+    steps = trip("next_orders: {wait_for: 10 s}", deliver=deliver)
+    tree = "  sequence:\n    - navigate: {to: bar}\n    - wait: {seconds: 60}\n" + steps
+    ran = run(str(mission_file(tmp_path, tree, duration=200)), seed=1)
+    s = ran.summary
+    assert s["status"] == "success" and s["collisions"] == 0 and not s["spilled"]
+    every = [x for e in ran.trace["event"] if isinstance(e, str) for x in e.split(";")]
+    (at2, _, _, handed2), (at1, _, _, handed1) = s["order_log"]
+    assert handed1 is not None and handed2 is not None
+    if weigh:
+        assert "deliver: t2 then t1" in every
+        assert handed2 - at2 < 83.0 and handed1 - at1 > 15.0
+    else:
+        assert "deliver: t1 then t2" in every
+        assert handed2 - at2 > 84.0 and handed1 - at1 < 10.0

@@ -16,11 +16,15 @@ An order is *waiting* when it has been placed and is not done; an order whose ha
 failed (its table out of reach) is waiting again, and its glasses stay on the tray, so the
 next ``load`` puts on only what is missing.
 
-The stop order (:func:`stop_order`) minimises the sum over the trip's orders of the time
-from now to the hand-over of their drinks -- the order-to-table times less what the orders
-had already waited, which no order of stops changes: a weighted minimum-latency tour, each
-table weighted by its number of orders, on travel times estimated from the map's shortest
-paths (:func:`travel_time_s`) plus the hand-over time at each stop. Up to
+The stop order (:func:`stop_order`) minimises the sum over the trip's orders of the square
+of their order-to-table time (``deliver``'s ``weigh_waits``, the default;
+:func:`squared_waits`): what each order has waited already plus the time from now to the
+hand-over of its drinks, so that an order that has waited long weighs more. Without
+``weigh_waits`` it minimises the sum of the times from now to the hand-overs -- the
+order-to-table times less what the orders had already waited, which no order of stops
+changes: a weighted minimum-latency tour, each table weighted by its number of orders.
+Both on travel times estimated from the map's shortest paths (:func:`travel_time_s`) plus
+the hand-over time at each stop. Up to
 :data:`EXACT_STOPS` stops every permutation is tried; beyond, a greedy tour (the next stop
 the one with the least travel time per order) improved by 2-opt (reversing a stretch) and
 relocation (moving one stop) until neither improves it, from each stop as the first, the
@@ -469,8 +473,10 @@ class Deliver(Leaf):
     """Take the trip's orders to their tables and hand each table its drinks.
 
     Reads: ``orders``, the map, the odometry, the IR, the mission clock and the glasses on
-    the tray. Orders the tables to minimise the sum of the orders' order-to-table times
-    (exact up to 4 stops, greedy + 2-opt + relocation beyond; the module docstring), on
+    the tray. Orders the tables to minimise the sum of the squares of the orders'
+    order-to-table times (``weigh_waits``, the default: an order that has waited longer
+    weighs more; without it their sum), exact up to 4 stops, greedy + 2-opt + relocation
+    beyond (the module docstring), on
     travel times estimated from the map's shortest paths at the mission's limits. Drives to
     each with ``navigate`` (the same planner, follower, clearance, slosh margin and arrival
     by the IR; ``gap`` from the table's outline, the nearest free side; a leg that fails
