@@ -2,9 +2,8 @@
 # Table service (docs/serving.md#table-service): orders come in from the tables (40 an hour
 # in the ballroom, ballroom_tables.yaml); the robot waits at the bar for them, takes every
 # waiting order that fits on its tray (oldest first), has the bar staff fill the glasses
-# (6 s a glass), takes them to the tables in the order that gets the drinks there soonest
-# on the whole -- an order that has waited longer weighing more (deliver's weigh_waits) --
-# hands each table its drinks (3 s a glass) and comes back to the bar. The
+# (6 s a glass), takes them to the tables in the order that gets them there soonest, the
+# longest-waiting weighing more (weigh_waits), hands over (3 s a glass), comes back. The
 # e-stop guard holds the robot and resumes the trip once the way has been clear for 1 s; held
 # 5 s, the leg fails and deliver plans it again round the people it sees.
 # The black speaker is a keep-out box in the odometry frame (origin at the start).
