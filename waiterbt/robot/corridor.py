@@ -46,21 +46,6 @@ AGREE_COS = math.cos(math.radians(45.0))
 #: "The guard at a cone's edge")
 WEDGE_SHARE = 0.25
 
-#: the radius (m) of the smallest person the guard allows for: a round body of this radius
-#: whose rim a cone sees at its edge may bulge nearer the robot in the blind wedge beside the
-#: cone than the reading (:meth:`Corridor.wedge_reach`). The generated and randomised worlds'
-#: guests are 0.2-0.3 m (``docs/worlds.md``)
-PERSON_RADIUS_M = 0.2
-
-#: a person's echo nearer its sensor than this (m) is judged so (:meth:`Corridor.wedge_reach`);
-#: farther, at the reading itself, as before
-BODY_NEAR_M = 0.15
-
-#: unless a neighbouring cone reads within this (m) of the echo: then one body in the gap
-#: between the two cones, seen at their facing edges, explains both echoes, and the two edges
-#: bound it (a guest beside the robot, square to the way it leaves by)
-EXPLAINED_BY_NEIGHBOUR_M = 0.05
-
 
 class Corridor:
     """The IR array's geometry, precomputed for :meth:`clearance`."""
@@ -76,29 +61,11 @@ class Corridor:
         #: per sensor: those directions and the blind wedges beside the cone, WEDGE_SHARE of
         #: the way to each neighbouring cone's edge (:meth:`wedges`), for people's echoes
         self.wide: list[tuple[tuple[float, float], ...]] = []
-        #: per ray of :attr:`wide`: (cos, sin) of its angle beyond the cone's edge (0 for the
-        #: cone's own rays), for :meth:`wedge_reach`
-        self.beyond: list[tuple[tuple[float, float], ...]] = []
-        #: per sensor: the neighbouring sensors on either side
-        self.neighbours: list[tuple[int, ...]] = []
         bearings = [math.radians(b) for b in robot.ir.bearings_deg]
         for b in bearings:
             rays = tuple((math.cos(b + d), math.sin(b + d)) for d in (-half, 0.0, half))
             self.sensors.append((self.radius_m * math.cos(b), self.radius_m * math.sin(b), rays))
-            wedge = self.wedges(b, bearings, half)
-            self.wide.append(rays + wedge)
-            off = []
-            for dx, dy in wedge:  # the angle off the nearer cone edge of each wedge ray
-                d = abs(math.remainder(math.atan2(dy, dx) - b, 2 * math.pi)) - half
-                off.append((math.cos(d), math.sin(d)))
-            self.beyond.append(((1.0, 0.0),) * len(rays) + tuple(off))
-            self.neighbours.append(
-                tuple(
-                    k
-                    for k in (self._neighbour(b, bearings, 1.0), self._neighbour(b, bearings, -1.0))
-                    if k >= 0
-                )
-            )
+            self.wide.append(rays + self.wedges(b, bearings, half))
 
     @staticmethod
     def wedges(
@@ -123,52 +90,6 @@ class Corridor:
                 d = side * (half + (reach - half) * k / n)
                 out.append((math.cos(b + d), math.sin(b + d)))
         return tuple(out)
-
-    @staticmethod
-    def _neighbour(b: float, bearings: Sequence[float], side: float) -> int:
-        """The index of the sensor nearest the bearing ``b`` (rad) on ``side`` (+1: counter-
-        clockwise), -1 if there is none."""
-        gaps = [((side * (o - b)) % (2 * math.pi), k) for k, o in enumerate(bearings) if o != b]
-        return min(gaps)[1] if gaps else -1
-
-    @staticmethod
-    def wedge_reach(r: float, cos_d: float, sin_d: float) -> float:
-        """How far (m) from the sensor, along a ray at angle d beyond the edge of its cone
-        (given by its cosine and sine), a round body of :data:`PERSON_RADIUS_M` may lie when
-        the cone reads ``r`` (m) at its edge: the body's rim through the echo, tangent to
-        the edge, bulging into the wedge -- nearer than ``r`` (``r`` for d = 0). A person
-        seen at a cone's edge at 0.12 m may be 0.065 m off along a ray 7 degrees beyond it
-        (``docs/navigation.md#the-guards-blind-spots``)."""
-        if sin_d <= 0.0 or r <= 0.0:
-            return r
-        # the ray t (cos d, sin d) meets the circle of radius R centred at (r, R) (the
-        # edge along x) where t^2 - 2 t (r cos d + R sin d) + r^2 = 0: the nearer root
-        a = r * cos_d + PERSON_RADIUS_M * sin_d
-        return min(r, r * r / (a + math.sqrt(max(a * a - r * r, 0.0))))  # never farther
-
-    def _points(
-        self, i: int, r: float, wide: bool, ranges: Sequence[float] = ()
-    ) -> list[tuple[float, float]]:
-        """The echo points (relative to the centre) a reading ``r`` of sensor ``i`` stands
-        for: the cone's edges and centre at each of :meth:`_reaches`, and with ``wide`` (a
-        person) the rays into the blind wedges beside it at the reach a round body touching
-        the cone's edge there may have (:meth:`wedge_reach`), for a reading nearer than
-        :data:`BODY_NEAR_M` -- unless a neighbouring cone (in ``ranges``) sees something as
-        near (:data:`EXPLAINED_BY_NEIGHBOUR_M`): one body between those two cones explains
-        both, bounded by their facing edges."""
-        sx, sy, cone = self.sensors[i]
-        if not wide:
-            return [(sx + rr * dx, sy + rr * dy) for rr in self._reaches(r) for dx, dy in cone]
-        near = max(r, 0.0) + EXPLAINED_BY_NEIGHBOUR_M
-        bulge = not any(  # NaN, +inf or farther: not explained by a neighbour
-            k < len(ranges) and max(ranges[k], 0.0) <= near for k in self.neighbours[i]
-        )
-        out = []
-        for rr in self._reaches(r):
-            for (dx, dy), (c, s) in zip(self.wide[i], self.beyond[i]):
-                t = self.wedge_reach(rr, c, s) if bulge and s != 0.0 and rr < BODY_NEAR_M else rr
-                out.append((sx + t * dx, sy + t * dy))
-        return out
 
     def _rays(
         self, i: int, spread: Sequence[bool] | bool | None
@@ -230,17 +151,19 @@ class Corridor:
                 continue
             if r == math.inf:
                 continue
-            wide = self._rays(i, spread) is self.wide[i]
-            if not front and not wide and r != -math.inf:
+            rays = self._rays(i, spread)
+            if not front and rays is self.sensors[i][2] and r != -math.inf:
                 continue  # a sensor on the back half sees nothing the robot moves into
-            for px, py in self._points(i, r, wide, ranges):
-                along = px * ux + py * uy
-                lateral = abs(px * uy - py * ux)
-                if along <= 0.0 or lateral >= half_width:
-                    continue
-                reach = along - math.sqrt(half_width * half_width - lateral * lateral)
-                if reach < best:
-                    best, which = reach, i
+            for rr in self._reaches(r):
+                for dx, dy in rays:
+                    px, py = sx + rr * dx, sy + rr * dy
+                    along = px * ux + py * uy
+                    lateral = abs(px * uy - py * ux)
+                    if along <= 0.0 or lateral >= half_width:
+                        continue
+                    reach = along - math.sqrt(half_width * half_width - lateral * lateral)
+                    if reach < best:
+                        best, which = reach, i
         if facing and blind == facing:
             return math.nan, None
         return max(best, 0.0), which
@@ -287,7 +210,8 @@ class Corridor:
                     blind += 1
             if r != r or r == math.inf:
                 continue
-            points = self._points(i, r, self._rays(i, spread) is self.wide[i], ranges)
+            rays = self._rays(i, spread)
+            points = [(sx + rr * dx, sy + rr * dy) for rr in self._reaches(r) for dx, dy in rays]
             for px, py in points:
                 if expected and _near_polyline(px, py, expected, expected_m):
                     continue
