@@ -409,12 +409,9 @@ def test_a_way_round_that_turns_at_a_guest_beside_the_robot_does_not_start_clear
     assert first_leg_clear(corridor, ranges, [(-1.78, 2.01), (-2.78, 2.01)], CLEAR_START_M)
 
 
-def test_a_guest_by_the_wall_of_a_narrow_room_is_passed_closer(run, tmp_path):
-    # a guest stands by the wall of a 1.45 m room, across the straight way: the gap beside
-    # them (0.85 m) takes the robot's 0.5 m only at less than the full clearance. Planned round
-    # as a 0.3 m disc at the echo, kept 0.15 m off, no path passes: before, navigate stepped
-    # back and forth ("no free path now") until the run ended `completed` at 60 s, 1.2 m from
-    # the start. Now a second plan models the guest by their body, 0.1 m off, and passes
+def _through_the_narrow_room(run, tmp_path):
+    """A 1.45 m room with a guest by its wall across the straight way: the run's summary,
+    home without collision or e-stop."""
     world = tmp_path / "narrow.yaml"
     world.write_text(
         "room: {width: 6, height: 1.45}\nrobot: {start: [0.7, 0.75]}\n"
@@ -423,6 +420,16 @@ def test_a_guest_by_the_wall_of_a_narrow_room_is_passed_closer(run, tmp_path):
     ran = run(mission(tmp_path, "navigate: {to: [5.3, 0.75]}", world, duration=60), seed=0)
     s = ran.summary
     assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 0
+    return s
+
+
+def test_a_guest_by_the_wall_of_a_narrow_room_is_passed_closer(run, tmp_path):
+    # a guest stands by the wall of a 1.45 m room, across the straight way: the gap beside
+    # them (0.85 m) takes the robot's 0.5 m only at less than the full clearance. Planned round
+    # as a 0.3 m disc at the echo, kept 0.15 m off, no path passes: before, navigate stepped
+    # back and forth ("no free path now") until the run ended `completed` at 60 s, 1.2 m from
+    # the start. Now a second plan models the guest by their body, 0.1 m off, and passes
+    s = _through_the_narrow_room(run, tmp_path)
     x, y = s["true_final_pose"]
     assert math.hypot(x - 4.6, y) < 0.05  # at the goal (the start frame)
 
@@ -536,13 +543,6 @@ def test_a_short_way_round_people_is_not_compared_with_the_maps_own_path(
     monkeypatch.setattr(PathPlanner, "plan", counted_plan)
     monkeypatch.setattr(Navigate, "_plan", checked_plan)
     monkeypatch.setattr(Navigate, "_wait_out_detour", checked_wait)
-    world = tmp_path / "narrow.yaml"
-    world.write_text(
-        "room: {width: 6, height: 1.45}\nrobot: {start: [0.7, 0.75]}\n"
-        "guests:\n  - stand: {at: [3, 0.35], radius: 0.25}\n"
-    )
-    ran = run(mission(tmp_path, "navigate: {to: [5.3, 0.75]}", world, duration=60), seed=0)
-    s = ran.summary
-    assert s["status"] == "success" and s["collisions"] == 0 and s["estops"] == 0
+    _through_the_narrow_room(run, tmp_path)
     assert extras and all(extra <= DETOUR_M for extra in extras)  # short ways round the guest
     assert not asked  # ... none of them compared with the map's own path
