@@ -35,7 +35,7 @@ from __future__ import annotations
 
 import itertools
 import math
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from typing import Any
 
 from py_trees.common import Access, Status
@@ -73,12 +73,19 @@ def latency(
     ``times[i][j]`` is the travel time from point ``i`` to point ``j`` (0: where the robot
     is, ``k + 1``: stop ``k``); ``service_s[k]`` how long the hand-over at stop ``k`` takes
     (its drinks are handed over at its end)."""
-    t, here, total = 0.0, 0, 0.0
+    return sum(weights[k] * t for k, t in _hand_overs(order, times, service_s))
+
+
+def _hand_overs(
+    order: Sequence[int], times: Sequence[Sequence[float]], service_s: Sequence[float]
+) -> Iterator[tuple[int, float]]:
+    """Each stop of ``order`` with the time from now of its hand-over's end (``times`` and
+    ``service_s`` as :func:`latency`)."""
+    t, here = 0.0, 0
     for k in order:
         t += times[here][k + 1] + service_s[k]
-        total += weights[k] * t
+        yield k, t
         here = k + 1
-    return total
 
 
 def squared_waits(
@@ -93,12 +100,9 @@ def squared_waits(
     :func:`latency`). The square weighs an order by how long it has waited: a minute more
     costs an order that has waited three minutes three times what it costs one that has
     waited one."""
-    t, here, total = 0.0, 0, 0.0
-    for k in order:
-        t += times[here][k + 1] + service_s[k]
-        total += sum((age + t) ** 2 for age in ages_s[k])
-        here = k + 1
-    return total
+    # per stop, then over the stops: the same sums in the same order as a loop would add
+    hand_overs = _hand_overs(order, times, service_s)
+    return sum(sum((age + t) ** 2 for age in ages_s[k]) for k, t in hand_overs)
 
 
 def stop_order(
