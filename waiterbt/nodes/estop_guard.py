@@ -19,6 +19,11 @@ from waiterbt.robot.corridor import Blocked, ClearRule, as_zones
 #: shares its path (m): the IR's noise and a tick's travel
 STOP_SPARE_M = 0.03
 
+#: a lost reading (NaN: no data from a sensor this frame) stands for that sensor's last
+#: reading for at most this long (s; two of the IR's frames), brought nearer at the rate its
+#: echo was closing (``docs/navigation.md#the-guards-blind-spots``); older, it is no data
+LOST_HOLD_S = 0.35
+
 
 class EstopGuard(Leaf):
     """Stop the robot when something is closer than ``range`` in the direction of motion.
@@ -31,10 +36,12 @@ class EstopGuard(Leaf):
     distance along the path (``waiterbt/robot/corridor.py``) -- an obstacle at the edge of the path,
     seen only by a side sensor, stops the robot too. With ``sensors: heading`` only the two
     sensors nearest the heading count and ``range`` bounds their reading (the report's way).
-    ``-inf`` (too close to measure) counts as 0 m; no data (NaN) from every sensor that faces
-    the motion counts as blocked. ``range`` holds at the mission's top speed and at rest (a
-    hold's release); below the top speed the guard judges by the emergency stop from the
-    present speed plus what ``range`` leaves beyond the top speed's stop (:meth:`range_at`),
+    ``-inf`` (too close to measure) counts as 0 m; a lost reading (NaN) stands for the
+    sensor's last reading, brought nearer as its echo was closing, for up to 0.35 s; no data
+    from every sensor that faces the motion counts as blocked. ``range`` holds at the
+    mission's top speed and at rest (a hold's release); below the top speed the guard judges
+    by the emergency stop from the present speed plus what ``range`` leaves beyond the top
+    speed's stop (:meth:`range_at`),
     so the robot stops as far short of what it sees at every speed -- a slow robot is not
     e-stopped for what it can stop short of that far (``docs/navigation.md``).
     Commands, when triggered: a stop -- ``emergency`` (the mission's emergency limits,
@@ -184,6 +191,11 @@ class EstopGuard(Leaf):
         self.clear_for_s = clear_for
         self.hold_timeout_s = hold_timeout
         self.stopping = False
+        #: per sensor: (time, reading, closing rate m/s) of its last reading with data
+        self._last: list[tuple[float, float, float] | None] = []
+        #: the ranges read at the last tick, and whether a reading of them was lost
+        self._seen: tuple[float, ...] | None = None
+        self._lost = False
         self.held_heading = (0.0, 0.0)
         self.clear_since: float | None = None
         self.held_since = 0.0
@@ -210,19 +222,55 @@ class EstopGuard(Leaf):
         run = self.run
         obs = run.obs
         assert obs is not None  # the runner reads the driver before every tick
+        ranges = self.ranges(obs.t, obs.ranges)
         swept = run.guard.hold.swept
         speed = math.hypot(*run.motion.velocity)
         within = self.range_at(speed)
         if swept is None:
-            return self.rule.blocked(obs.ranges, run.pose(), vx, vy, range_m=within)
+            return self.rule.blocked(ranges, run.pose(), vx, vy, range_m=within)
         e = run.engine.emergency_limits
         lag = run.robot.wheels.motor_lag_s
         stop_m = stopping_distance(speed, e.accel, e.jerk, lag) + STOP_SPARE_M if speed else 0.0
         m = run.engine.limits  # a turn's blend runs on about the mission's stopping distance
         blend_m = stopping_distance(speed, m.accel, m.jerk, lag) if speed else 0.0
-        return self.rule.blocked(
-            obs.ranges, run.pose(), vx, vy, swept, stop_m, blend_m, range_m=within
-        )
+        return self.rule.blocked(ranges, run.pose(), vx, vy, swept, stop_m, blend_m, range_m=within)
+
+    def ranges(self, t: float, ranges: tuple[float, ...]) -> tuple[float, ...]:
+        """The IR frame read at time ``t`` as the guard judges it: a lost reading (NaN)
+        stands for the sensor's last reading with data if that came within
+        :data:`LOST_HOLD_S`, brought nearer at the rate its echo closed between its last two
+        readings (never farther); an echo too close to measure stays so, nothing seen stays
+        no data. One sensor's dropout is no view of its cone: judged as nothing, a guest
+        closing on the robot in that cone went unseen for a frame while its neighbour saw
+        nothing (the crowded restaurant evening seed 21, a collision;
+        ``docs/navigation.md#the-guards-blind-spots``). A reading is new when it differs
+        from the sensor's last one (a frame lasts several ticks)."""
+        if ranges is self._seen and not self._lost:
+            return ranges  # the frame of the last tick, nothing lost in it
+        self._seen = ranges
+        last = self._last
+        if len(last) != len(ranges):
+            last[:] = [None] * len(ranges)
+        out: list[float] | None = None
+        for i, r in enumerate(ranges):
+            before = last[i]
+            if r == r:  # data: remember a new reading, and how fast its echo closed
+                if before is None or r != before[1]:
+                    rate = 0.0
+                    if before is not None and math.isfinite(r) and math.isfinite(before[1]):
+                        dt = t - before[0]
+                        if 0.0 < dt <= LOST_HOLD_S:
+                            rate = max(0.0, (before[1] - r) / dt)
+                    last[i] = (t, r, rate)
+                continue
+            if before is None or t - before[0] > LOST_HOLD_S or before[1] == math.inf:
+                continue  # no data, as read
+            t0, r0, rate = before
+            if out is None:
+                out = list(ranges)
+            out[i] = r0 if r0 == -math.inf else max(0.0, r0 - rate * (t - t0))
+        self._lost = any(r != r for r in ranges)
+        return ranges if out is None else tuple(out)
 
     def range_at(self, speed: float) -> float:
         """The range (m) the guard judges by at ``speed`` (m/s): ``range`` at rest (a hold's
