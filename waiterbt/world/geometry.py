@@ -68,6 +68,11 @@ class ClearanceField:
         self.dist = np.full(self.shape, cap_m)
         self._last = np.array(self.shape) - 1
         self._rasterise(world)
+        # the grid as a flat buffer of floats for the one-point lookups (several a tick): a
+        # memoryview's item is a Python float at about half the cost of indexing the array;
+        # it shares the array's memory, so it always reads what ``dist`` holds
+        self._flat = memoryview(self.dist.reshape(-1))
+        self._inv = 1.0 / cell_m
 
     def _cells(self, xlo: float, xhi: float, ylo: float, yhi: float):
         """Index slices and cell-centre coordinate grids covering a box."""
@@ -95,10 +100,12 @@ class ClearanceField:
 
     def at(self, x: float, y: float) -> float:
         """Clearance in metres at one point (cap outside the grid)."""
-        i = int((x - self.origin[0]) / self.cell_m)
-        j = int((y - self.origin[1]) / self.cell_m)
-        if x >= self.origin[0] and y >= self.origin[1] and i < self.shape[0] and j < self.shape[1]:
-            return float(self.dist[i, j])
+        x0, y0 = self.origin
+        i = int((x - x0) / self.cell_m)
+        j = int((y - y0) / self.cell_m)
+        ni, nj = self.shape
+        if x >= x0 and y >= y0 and i < ni and j < nj:
+            return self._flat[i * nj + j]
         return self.cap_m
 
     def many(self, points: np.ndarray) -> np.ndarray:
@@ -110,12 +117,14 @@ class ClearanceField:
 
     def one(self, x: float, y: float) -> float:
         """:meth:`many` for one point (``x``, ``y``), the same arithmetic."""
-        inv = 1.0 / self.cell_m
-        i = int((x - self.origin[0]) * inv)
-        j = int((y - self.origin[1]) * inv)
-        i = min(max(i, 0), self.shape[0] - 1)
-        j = min(max(j, 0), self.shape[1] - 1)
-        return self.dist[i, j]
+        inv = self._inv
+        x0, y0 = self.origin
+        ni, nj = self.shape
+        i = int((x - x0) * inv)
+        j = int((y - y0) * inv)
+        i = 0 if i < 0 else (i if i < ni else ni - 1)  # min(max(i, 0), ni - 1)
+        j = 0 if j < 0 else (j if j < nj else nj - 1)
+        return self._flat[i * nj + j]
 
     def free_cells(self, clearance_m: float) -> np.ndarray:
         """Centres (N, 2) of the cells with at least ``clearance_m`` clearance."""
