@@ -263,7 +263,9 @@ class MotionEngine:
         s = (x, y, vx, vy, ax, ay)
         run = self._run
         self._dt = dt
-        if run is None or (run.replans and state != self._last):
+        # the runner feeds the last step's state back: the same object, equal without
+        # comparing its three pairs field by field
+        if run is None or (run.replans and state is not self._last and state != self._last):
             run = self._run = self._build(s)
         nx, ny, nvx, nvy, nax, nay, reached = run.step(s, dt)
         if self.observer is not None:
