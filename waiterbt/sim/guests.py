@@ -206,6 +206,10 @@ class Crowd:
         self._gap0_rows = self._gap0[:, :n].tolist()
         self._rsum_max = self._rsum[:, :n].max(axis=1).tolist() if n else []
         self._reach_max = float(self._top.max()) * self.lod_s if m else 0.0
+        # what never changes, as Python numbers, for the few-guest path
+        self._moving_list = self.moving.tolist()
+        self._top_list = self._top.tolist()
+        self._r_list = self._r.tolist()
         self._rows = np.arange(m)
         self._fine = self._rows
         self._steps = 0
@@ -455,15 +459,18 @@ class Crowd:
         """:meth:`_step` in plain floats, the same arithmetic in the same order, for a few
         guests. Only the others within reach of a guest's push or step are looked at: the
         rest have no weight in the push and can never be too near after the step."""
-        moving, wait_s, target = self.moving, self.wait_s, self.target
+        moving, wait_s, target = self._moving_list, self.wait_s, self.target
         pos = self.pos.tolist()
+        # the rows as floats, read once (an arrival below changes only its own row, and
+        # that row is read again from the arrays after it)
+        waits, targets = wait_s.tolist(), target.tolist()
         walkers = []
         for k, dt_k in zip(idx, dt):
-            wait = float(wait_s[k]) - dt_k
+            wait = waits[k] - dt_k
             wait = wait if wait > 0.0 else 0.0
             wait_s[k] = wait
             hx, hy = pos[moving[k]]
-            tx, ty = target[k].tolist()
+            tx, ty = targets[k]
             gx, gy = tx - hx, ty - hy
             dist = math.sqrt(gx * gx + gy * gy)
             if dist < _ARRIVED_M:
@@ -479,18 +486,19 @@ class Crowd:
         n = len(pos)
         pos.append(list(robot_xy))  # the robot last, as in _step
         reach = [0.0] * (n + 1)
-        top = self._top
+        top = self._top_list
         for k, dt_k, *_ in walkers:
-            reach[moving[k]] = float(top[k]) * dt_k
+            reach[moving[k]] = top[k] * dt_k
         reach_max = max(reach)
         field = self.field
         # the shared rules, bound once: this loop runs for every guest near every walker
         weight_of, room_of, floats = push_weight, room_to_leave, FLOATS
         moves = []
+        speeds, radii = self.speed.tolist(), self._r_list
         for k, dt_k, hx, hy, gx, gy, dist in walkers:
-            g = int(moving[k])
-            r = float(self._r[k])
-            step = step_length(float(self.speed[k]), dt_k, dist, FLOATS)
+            g = moving[k]
+            r = radii[k]
+            step = step_length(speeds[k], dt_k, dist, FLOATS)
             rsum_row, gap0_row, reach_g = self._rsum_rows[k], self._gap0_rows[k], reach[g]
             rsum_robot = r + robot_r
             cut = max(
@@ -520,7 +528,7 @@ class Crowd:
             hdx, hdy, norm = heading(gx, gy, dist, px, py, FLOATS)
             f = step / FLOATS.at_least(norm, 1e-12)
             moves.append((k, g, dt_k, hx, hy, hdx * f, hdy * f, near, r + field.error_m))
-        allowed = self._allowed_one
+        allowed, pos_now = self._allowed_one, self.pos
         for k, g, dt_k, hx, hy, mx, my, near, r_field in moves:
             x, y = hx + mx, hy + my
             ok = allowed(x, y, near, r_field)
@@ -535,7 +543,8 @@ class Crowd:
                 self.detour_s[k] += dt_k
             else:
                 self.detour_s[k] = 0.0
-            self.pos[g] = (x, y)
+            pos_now[g, 0] = x  # two scalar stores: cheaper than a row from a tuple
+            pos_now[g, 1] = y
             self.blocked_s[k] = 0.0
         for k, *_ in walkers:
             if gives_up(self.blocked_s[k], self.detour_s[k]):
