@@ -71,7 +71,7 @@ class ClearanceField:
         # the grid as a flat buffer of floats for the one-point lookups (several a tick): a
         # memoryview's item is a Python float at about half the cost of indexing the array;
         # it shares the array's memory, so it always reads what ``dist`` holds
-        self._flat = memoryview(self.dist.reshape(-1))
+        self._flat = self.dist.reshape(-1).data
         self._inv = 1.0 / cell_m
 
     def _cells(self, xlo: float, xhi: float, ylo: float, yhi: float):
