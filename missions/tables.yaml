@@ -10,7 +10,7 @@
 mission: tables
 description: wait at the bar for orders, load their drinks, deliver them table by table, come back
 duration: 600
-limits: {speed: 0.3, accel: 0.3, jerk: 0.5, emergency: {accel: 1.0, jerk: 5.0}}
+limits: {speed: 0.3, accel: 0.5, jerk: 2.0, emergency: {accel: 1.0, jerk: 5.0}}  # docs/serving.md#the-legs-speed
 robot: esther_tray  # a tray of 6 glasses
 world: ballroom_tables
 tree:

@@ -5,7 +5,7 @@
 mission: tables single
 description: table service, one table per trip (to compare with tables.yaml)
 duration: 600
-limits: {speed: 0.3, accel: 0.3, jerk: 0.5, emergency: {accel: 1.0, jerk: 5.0}}
+limits: {speed: 0.3, accel: 0.5, jerk: 2.0, emergency: {accel: 1.0, jerk: 5.0}}  # docs/serving.md#the-legs-speed
 robot: esther_tray  # a tray of 6 glasses
 world: ballroom_tables
 tree:
