@@ -185,3 +185,75 @@ def escape_path(
             a, step = best
             return [here, (here[0] + step * math.cos(a), here[1] + step * math.sin(a))]
     return None
+
+
+#: the people seen are remembered this long (s) after they were last seen: a step back, a
+#: turn or a guest in the gap between two IR cones does not forget someone just stopped for
+#: (docs/navigation.md#people-remembered)
+MEMORY_S = 10.0
+#: an echo within this (m) of a remembered one refreshes it instead of adding another
+MEMORY_MERGE_M = 0.15
+#: a remembered echo is forgotten at once when a sensor whose cone covers it reads this much
+#: (m) beyond it -- the IR sees through where the person stood: they have moved on
+SEE_THROUGH_M = 0.1
+
+
+class PeopleMemory:
+    """Where people were seen in the last ``MEMORY_S`` (map frame): the unexplained echoes
+    of every IR frame (:func:`unexplained_mask`), each with the unit vector of the ray it was
+    seen along (the person's body lies beyond the echo along it) and when it was last seen.
+
+    A remembered echo is forgotten when ``MEMORY_S`` has passed since it was last seen, or
+    at once when a sensor whose cone covers it reads ``SEE_THROUGH_M`` beyond it (or
+    nothing at all while it lies within the IR's range): the way there is clear now. An
+    echo the IR cannot judge now (in the gap between two cones, behind the robot beyond the
+    range, a reading lost) is kept until it runs out (``docs/navigation.md#people-remembered``)."""
+
+    def __init__(self, fov_deg: float, max_range_m: float) -> None:
+        self.half_fov = math.radians(fov_deg) / 2
+        self.max_range_m = max_range_m
+        #: rows of x, y, ux, uy, last seen (mission s)
+        self.rows = np.zeros((0, 5))
+
+    def see(
+        self,
+        now: float,
+        here: Vec,
+        ranges: Sequence[float],
+        bearings_rad: np.ndarray,
+        radius_m: float,
+        mask: np.ndarray,
+    ) -> None:
+        """Take in one IR frame taken at ``here`` (map frame, at mission time ``now``):
+        forget what it sees through or what ran out, then remember its people (``mask``)."""
+        r = np.asarray(ranges, dtype=float)
+        rows = self.rows[now - self.rows[:, 4] < MEMORY_S - 1e-9] if len(self.rows) else self.rows
+        if len(rows) and len(r):
+            dx, dy = rows[:, 0] - here[0], rows[:, 1] - here[1]
+            rim = np.hypot(dx, dy) - radius_m  # from the robot's rim, as a reading is
+            ang = np.arctan2(dy, dx)
+            off = np.abs((ang[:, None] - bearings_rad[None, :] + np.pi) % (2 * np.pi) - np.pi)
+            covered = off <= self.half_fov
+            beyond = np.where(np.isposinf(r), np.inf, np.where(np.isfinite(r), r, -np.inf))
+            through = covered & (beyond[None, :] > rim[:, None] + SEE_THROUGH_M)
+            # nothing seen (inf) says only that the cone is clear within the IR's range
+            through &= np.isfinite(beyond)[None, :] | (rim < self.max_range_m - SEE_THROUGH_M)[
+                :, None
+            ]
+            rows = rows[~through.any(axis=1)]
+        if mask.any():
+            reach = radius_m + r[mask]
+            b = bearings_rad[mask]
+            ux, uy = np.cos(b), np.sin(b)
+            new = np.column_stack(
+                [here[0] + reach * ux, here[1] + reach * uy, ux, uy, np.full(len(b), now)]
+            )
+            if len(rows):
+                d = np.hypot(rows[:, None, 0] - new[None, :, 0], rows[:, None, 1] - new[None, :, 1])
+                rows = rows[(d >= MEMORY_MERGE_M).all(axis=1)]  # refreshed by the new echo
+            rows = np.vstack([rows, new])
+        self.rows = rows
+
+    def echoes(self) -> list[tuple[Vec, Vec]]:
+        """The remembered echoes: (point, unit ray it was seen along), map frame."""
+        return [((float(x), float(y)), (float(ux), float(uy))) for x, y, ux, uy, _ in self.rows]
