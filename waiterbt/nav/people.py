@@ -190,12 +190,7 @@ def escape_path(
 #: the people seen are remembered this long (s) after they were last seen: a step back, a
 #: turn or a guest in the gap between two IR cones does not forget someone just stopped for
 #: (docs/navigation.md#people-remembered)
-MEMORY_S = 5.0
-#: ... but one not seen in the latest frame is planned round only while it lies within this
-#: (m) of the robot's rim: near enough to be in the gap between two cones, or a guest just
-#: stopped for; one farther off is more likely a walker gone on, and a way round the room
-#: planned round where they were is a detour the crowd has no need of
-MEMORY_NEAR_M = 0.6
+MEMORY_S = 10.0
 #: an echo within this (m) of a remembered one refreshes it instead of adding another
 MEMORY_MERGE_M = 0.15
 #: a remembered echo is forgotten at once when a sensor whose cone covers it reads this much
@@ -219,7 +214,6 @@ class PeopleMemory:
         self.max_range_m = max_range_m
         #: rows of x, y, ux, uy, last seen (mission s)
         self.rows = np.zeros((0, 5))
-        self.latest = -math.inf  # when the latest frame was taken in (mission s)
 
     def see(
         self,
@@ -243,9 +237,9 @@ class PeopleMemory:
             beyond = np.where(np.isposinf(r), np.inf, np.where(np.isfinite(r), r, -np.inf))
             through = covered & (beyond[None, :] > rim[:, None] + SEE_THROUGH_M)
             # nothing seen (inf) says only that the cone is clear within the IR's range
-            through &= (
-                np.isfinite(beyond)[None, :] | (rim < self.max_range_m - SEE_THROUGH_M)[:, None]
-            )
+            through &= np.isfinite(beyond)[None, :] | (rim < self.max_range_m - SEE_THROUGH_M)[
+                :, None
+            ]
             rows = rows[~through.any(axis=1)]
         if mask.any():
             reach = radius_m + r[mask]
@@ -259,14 +253,7 @@ class PeopleMemory:
                 rows = rows[(d >= MEMORY_MERGE_M).all(axis=1)]  # refreshed by the new echo
             rows = np.vstack([rows, new])
         self.rows = rows
-        self.latest = now
 
-    def echoes(self, here: Vec | None = None, radius_m: float = 0.0) -> list[tuple[Vec, Vec]]:
-        """The remembered echoes: (point, unit ray it was seen along), map frame. With
-        ``here`` (the robot's centre), only the ones to plan round: those of the latest
-        frame and those within ``MEMORY_NEAR_M`` of the robot's rim."""
-        rows = self.rows
-        if here is not None and len(rows):
-            rim = np.hypot(rows[:, 0] - here[0], rows[:, 1] - here[1]) - radius_m
-            rows = rows[(rows[:, 4] >= self.latest - 1e-9) | (rim < MEMORY_NEAR_M)]
-        return [((float(x), float(y)), (float(ux), float(uy))) for x, y, ux, uy, _ in rows]
+    def echoes(self) -> list[tuple[Vec, Vec]]:
+        """The remembered echoes: (point, unit ray it was seen along), map frame."""
+        return [((float(x), float(y)), (float(ux), float(uy))) for x, y, ux, uy, _ in self.rows]

@@ -311,14 +311,15 @@ class Navigate(MotionLeaf):
             return
         self._remember()
         assert self.memory is not None
-        here = self._to_map(run.pose())
-        people = self.memory.echoes(here, run.robot.radius_m)
+        people = self.memory.echoes()
         if not people:
             yield static
             return
         # someone the map does not know is near: plan round them this time
         world, inflate = self.nav_map.world, static.inflate_m
-        yield PathPlanner(world, inflate, [(p, PERSON_RADIUS_M) for p, _ in people], SHORTCUT_M)
+        yield PathPlanner(
+            world, inflate, [(p, PERSON_RADIUS_M) for p, _ in people], SHORTCUT_M
+        )
         # the planner grows every disc by its inflation (the map's clearance): take that back
         # so each body is kept PEOPLE_CLEARANCE_M off; the body lies beyond the echo along
         # the ray it was seen along
@@ -331,8 +332,7 @@ class Navigate(MotionLeaf):
     def _remember(self) -> None:
         """Take the IR frame of now into the people memory (once a frame): the echoes the
         map does not explain, remembered ``MEMORY_S`` in the map frame, forgotten where the
-        IR sees through them (``waiterbt/nav/people.py``,
-        ``docs/navigation.md#people-remembered``)."""
+        IR sees through them (``waiterbt/nav/people.py``, ``docs/navigation.md#people-remembered``)."""
         run = self.run
         if run.obs is None or not len(run.obs.ranges):
             return
