@@ -20,7 +20,6 @@ from waiterbt.nodes.base import MotionLeaf
 from waiterbt.world.places import NavMap
 
 if TYPE_CHECKING:
-    from waiterbt.nav.people import PeopleMemory
     from waiterbt.nav.planner import PathPlanner
     from waiterbt.robot.corridor import SweptPath
     from waiterbt.world.shapes import Shape
@@ -235,10 +234,6 @@ class Navigate(MotionLeaf):
         #: stopped short of something on the path by the speed cap, since (mission s)
         self.capped_since: float | None = None
         self._bearings: np.ndarray | None = None  # the IR's bearings (rad)
-        #: where people were seen lately (map frame), kept across e-stops and replans
-        #: (``docs/navigation.md#people-remembered``); built on first use
-        self.memory: PeopleMemory | None = None
-        self._remembered: tuple[Any, tuple[float, float]] | None = None  # last frame taken in
         #: the last people mask worked out: (ranges, pose, mask)
         self._mask: tuple[Any, tuple[float, float], Any] | None = None
         #: the progress watch: the goal (map frame) of the latest plan, the least remaining
@@ -297,11 +292,10 @@ class Navigate(MotionLeaf):
 
     def _planners(self) -> Iterator[PathPlanner]:
         """The planners to try, in turn, each built when asked for: the map's own when nobody
-        the map does not know is seen or remembered; else one round the people seen lately
-        (0.3 m discs at their echoes, the full clearance; :meth:`_remember`), then one that
-        passes them closer (their bodies, ``PEOPLE_CLEARANCE_M`` off;
-        ``docs/navigation.md#close-past-people``)."""
-        from waiterbt.nav.people import PERSON_RADIUS_M
+        the map does not know is seen; else one round the people seen (0.3 m discs at their
+        echoes, the full clearance), then one that passes them closer (their bodies,
+        ``PEOPLE_CLEARANCE_M`` off; ``docs/navigation.md#close-past-people``)."""
+        from waiterbt.nav.people import PERSON_RADIUS_M, unexplained_echoes
         from waiterbt.nav.planner import SHORTCUT_M, PathPlanner
 
         static = self.planner_static()
@@ -309,47 +303,26 @@ class Navigate(MotionLeaf):
         if run.obs is None:
             yield static
             return
-        self._remember()
-        assert self.memory is not None
-        people = self.memory.echoes()
+        here = self._to_map(run.pose())
+        bearings = np.radians(np.asarray(run.robot.ir.bearings_deg, dtype=float))
+        people = unexplained_echoes(
+            self.outlines, here, run.obs.ranges, bearings, run.robot.radius_m, EXPLAINED_M
+        )
         if not people:
             yield static
             return
         # someone the map does not know is near: plan round them this time
         world, inflate = self.nav_map.world, static.inflate_m
-        yield PathPlanner(
-            world, inflate, [(p, PERSON_RADIUS_M) for p, _ in people], SHORTCUT_M
-        )
+        yield PathPlanner(world, inflate, [(p, PERSON_RADIUS_M) for p in people], SHORTCUT_M)
         # the planner grows every disc by its inflation (the map's clearance): take that back
-        # so each body is kept PEOPLE_CLEARANCE_M off; the body lies beyond the echo along
-        # the ray it was seen along
+        # so each body is kept PEOPLE_CLEARANCE_M off
         grow = max(PERSON_BODY_RADIUS_M + PEOPLE_CLEARANCE_M - (inflate - run.robot.radius_m), 0)
-        bodies = [
-            ((x + PERSON_BODY_M * ux, y + PERSON_BODY_M * uy), grow) for (x, y), (ux, uy) in people
-        ]
+        bodies = []
+        for x, y in people:
+            d = math.hypot(x - here[0], y - here[1])
+            ux, uy = ((x - here[0]) / d, (y - here[1]) / d) if d > 1e-9 else (0.0, 0.0)
+            bodies.append(((x + PERSON_BODY_M * ux, y + PERSON_BODY_M * uy), grow))
         yield PathPlanner(world, inflate, bodies, SHORTCUT_M)
-
-    def _remember(self) -> None:
-        """Take the IR frame of now into the people memory (once a frame): the echoes the
-        map does not explain, remembered ``MEMORY_S`` in the map frame, forgotten where the
-        IR sees through them (``waiterbt/nav/people.py``, ``docs/navigation.md#people-remembered``)."""
-        run = self.run
-        if run.obs is None or not len(run.obs.ranges):
-            return
-        ranges, pose = run.obs.ranges, run.pose()
-        last = self._remembered
-        if last is not None and last[0] is ranges and last[1] == pose:
-            return
-        from waiterbt.nav.people import PeopleMemory
-
-        if self.memory is None:
-            self.memory = PeopleMemory(run.robot.ir.fov_deg, run.robot.ir.max_range_m)
-        mask = self._people(ranges, pose)
-        assert self._bearings is not None  # set by _people
-        self.memory.see(
-            run.clock.now(), self._to_map(pose), ranges, self._bearings, run.robot.radius_m, mask
-        )
-        self._remembered = (ranges, pose)
 
     def initialise(self) -> None:
         self.held_since = None
@@ -598,7 +571,6 @@ class Navigate(MotionLeaf):
         else:
             self.held_since = None
         self._localise()
-        self._remember()
         return super().update()
 
     def _hold_ran_out(self, held_s: float) -> Status:
