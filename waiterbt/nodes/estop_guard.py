@@ -194,7 +194,7 @@ class EstopGuard(Leaf):
         #: per sensor: (time, reading, closing rate m/s) of its last reading with data
         self._last: list[tuple[float, float, float] | None] = []
         #: the ranges read at the last tick, and whether a reading of them was lost
-        self._seen: tuple[float, ...] | None = None
+        self._read: tuple[float, ...] | None = None
         self._lost = False
         self.held_heading = (0.0, 0.0)
         self.clear_since: float | None = None
@@ -245,9 +245,9 @@ class EstopGuard(Leaf):
         nothing (the crowded restaurant evening seed 21, a collision;
         ``docs/navigation.md#the-guards-blind-spots``). A reading is new when it differs
         from the sensor's last one (a frame lasts several ticks)."""
-        if ranges is self._seen and not self._lost:
+        if ranges is self._read and not self._lost:
             return ranges  # the frame of the last tick, nothing lost in it
-        self._seen = ranges
+        self._read = ranges
         last = self._last
         if len(last) != len(ranges):
             last[:] = [None] * len(ranges)
