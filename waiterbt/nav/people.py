@@ -164,13 +164,22 @@ def escape_path(
     ranges: Sequence[float],
     here: Vec,
     spread: Sequence[bool] | None = None,
+    keep_off_m: float = 0.0,
 ) -> list[Vec] | None:
     """Hemmed in (no path starts clear): a short step (up to 0.3 m) in the clearest of 16
     directions whose corridor is clear for more than ``CLEAR_START_M`` and whose end the map
     leaves free; failing that, a shuffle of up to 0.1 m where the corridor is clear for more
     than 0.35 m (the guests round the robot move, and a new place may open a way); None if
     there is not even that (wait, and look again). ``spread``: as for
-    :func:`first_leg_clear`."""
+    :func:`first_leg_clear`. ``keep_off_m`` (m, 0: off): no step ends nearer the map's
+    furniture and walls (beyond the planner's inflation) than that, or than the robot stands
+    now if it is nearer already -- a step that backs the robot against the bar away from
+    the guests round it leaves it a pocket whose only way out is back through them
+    (``docs/navigation.md#a-roam-never-hemmed-in``)."""
+    edge = planner.free.boundary if keep_off_m > 0.0 else None
+    floor = 0.0
+    if edge is not None:
+        floor = min(keep_off_m, edge.distance(shapely.Point(here))) - 1e-3
     for need, longest in ((CLEAR_START_M, 0.3), (SHUFFLE_CLEAR_M, SHUFFLE_M)):
         best, best_free = None, need
         for k in range(16):
@@ -179,6 +188,8 @@ def escape_path(
             if free == free and free > best_free:  # NaN: unknown, never chosen
                 step = min(longest, free - need + 0.1 if longest > SHUFFLE_M else free - need)
                 end = (here[0] + step * math.cos(a), here[1] + step * math.sin(a))
+                if edge is not None and edge.distance(shapely.Point(end)) < floor:
+                    continue  # into the furniture's pocket
                 if planner.sees(here, end) or not planner.is_free(here):
                     best, best_free = (a, step), free
         if best is not None:
