@@ -208,3 +208,27 @@ def test_stuck_against_someone_pressed_to_the_robot_steps_aside_rather_than_free
     ).as_dict()
     assert summary["status"] == "completed"
     assert summary["collisions"] == 0 and not summary["spilled"]
+
+
+def test_a_cap_that_stops_the_robot_each_time_it_sets_off_is_a_stop_short(monkeypatch):
+    # ballroom evening seed 199 with the guard's at-rest wait: `navigate` to the bar stood
+    # beside a guest off the path's corner; at rest the path ahead was clear (no cap), the
+    # follower set off towards its corner, and one tick later the cap along the motion said
+    # 0 for the guest: the robot crept 0.1 mm a cycle for 110 s, never "stopped short", and
+    # the run ended `held` at 456.9 s. Now the cap falling to 0 again each time it sets off
+    # is a stop short: it waits, plans round the guest, and the evening goes on
+    import waiterbt
+    import waiterbt.nodes.navigate as navigate
+
+    def evening(relapses: float) -> dict:
+        monkeypatch.setattr(navigate, "CAPPED_RELAPSES", relapses)
+        mission = waiterbt.load_mission(ROOT / "missions" / "evening.yaml")
+        world = ROOT / "missions" / "worlds" / "ballroom_random.yaml"
+        return waiterbt.run_mission(mission, seed=199, world=world, duration=470).as_dict()
+
+    relapses = navigate.CAPPED_RELAPSES
+    before = evening(math.inf)
+    assert before["status"] == "held"
+    summary = evening(relapses)
+    assert summary["status"] == "completed"
+    assert summary["collisions"] == 0 and not summary["spilled"]
