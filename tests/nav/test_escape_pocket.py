@@ -17,7 +17,7 @@ import shapely
 from waiterbt.core.yamlio import load_checked
 from waiterbt.nav.people import escape_path
 from waiterbt.nav.planner import PathPlanner
-from waiterbt.nodes.seek_guest import ESCAPE_KEEP_OFF_M
+from waiterbt.nodes.seek_guest import ESCAPE_ROOM_M
 from waiterbt.robot.corridor import Corridor
 from waiterbt.robot.profile import DEFAULT
 from waiterbt.world.model import parse_world
@@ -52,17 +52,29 @@ def test_without_the_keep_off_the_step_goes_towards_the_bar(planner):
 
 
 def test_seek_guests_step_aside_stays_out_of_the_pocket(planner):
-    edge = planner.free.boundary
-    assert edge.distance(shapely.Point(HERE)) < ESCAPE_KEEP_OFF_M  # nearer the bar already
-    path = escape_path(Corridor(DEFAULT), planner, PEOPLE, HERE, MASK, ESCAPE_KEEP_OFF_M)
+    path = escape_path(Corridor(DEFAULT), planner, PEOPLE, HERE, MASK, ESCAPE_ROOM_M)
     assert path is None  # nothing else is clear: wait for the people to move
+
+
+def test_a_step_past_the_bars_end_is_taken(planner):
+    # ballroom evening seed 17: by the bar's west end with guests south and east, the way
+    # out west-north-west passes the bar's corner; a rule that kept every step off the
+    # furniture refused it, and the run was held. The way beyond the step is free: taken
+    here = (1.06, 4.24)  # the rim 0.5 m below the bar's front, just inside its west end (x=1)
+    ranges = (math.inf, 1.15, 0.55, 0.18, 0.48, math.inf, 0.07, math.inf)
+    mask = (False, False, False, True, True, False, True, False)
+    path = escape_path(Corridor(DEFAULT), planner, ranges, here, mask, ESCAPE_ROOM_M)
+    assert path is not None
+    (x0, y0), (x1, y1) = path
+    assert x1 < x0 - 0.05  # west, past the bar's end
+    assert planner.free.contains(shapely.Point(x1, y1))
 
 
 def test_a_way_out_away_from_the_bar_is_still_taken(planner):
     # the walkers on the south side have gone: the way out is open, and taken
     ranges = (0.30, 0.49, 0.49, 0.10, 0.19, math.inf, math.inf, 0.15)
     mask = (True, False, False, True, True, False, False, True)
-    path = escape_path(Corridor(DEFAULT), planner, ranges, HERE, mask, ESCAPE_KEEP_OFF_M)
+    path = escape_path(Corridor(DEFAULT), planner, ranges, HERE, mask, ESCAPE_ROOM_M)
     assert path is not None
     (x0, y0), (x1, y1) = path
     assert y1 < y0 - 0.05  # south, away from the bar
