@@ -247,6 +247,9 @@ class Navigate(MotionLeaf):
         self.capped_at: tuple[float, float] | None = None
         self.cap_lifted = False
         self.cap_relapses = 0
+        #: since when the cap has counted as 0 that way (mission s; None: not): the plans
+        #: round it get ``blocked_timeout`` between them to take the robot away from there
+        self.relapsed_since: float | None = None
         self._bearings: np.ndarray | None = None  # the IR's bearings (rad)
         #: the last people mask worked out: (ranges, pose, mask)
         self._mask: tuple[Any, tuple[float, float], Any] | None = None
@@ -342,6 +345,7 @@ class Navigate(MotionLeaf):
         self.held_since = None
         self.capped_since = None
         self.capped_at, self.cap_lifted, self.cap_relapses = None, False, 0
+        self.relapsed_since = None
         self.no_path_since = None
         self.follower = None
         self.closing = False
@@ -635,6 +639,11 @@ class Navigate(MotionLeaf):
                 self.command()
             return Status.RUNNING
         cap = self._capped(self._speed_cap())
+        relapsed = self.relapsed_since
+        if relapsed is not None and now - relapsed >= self.blocked_timeout_s - 1e-9:
+            run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
+            self.feedback_message = "blocked: something on the path"
+            return Status.FAILURE
         if cap == 0.0 and not run.moving():
             # stopped short of something on the path: wait, then plan a way round it
             if self.capped_since is None:
@@ -664,6 +673,7 @@ class Navigate(MotionLeaf):
         here = self.run.pose()
         if self.capped_at is not None and math.dist(here, self.capped_at) >= CAPPED_AWAY_M:
             self.capped_at, self.cap_lifted, self.cap_relapses = None, False, 0
+            self.relapsed_since = None
         if cap == 0.0:
             if self.capped_at is not None and self.cap_lifted:
                 self.cap_relapses += 1
@@ -672,6 +682,8 @@ class Navigate(MotionLeaf):
         if self.capped_at is not None:
             self.cap_lifted = True
             if self.cap_relapses >= CAPPED_RELAPSES:
+                if self.relapsed_since is None:
+                    self.relapsed_since = self.run.clock.now()
                 return 0.0
         return cap
 
