@@ -554,6 +554,7 @@ class Navigate(MotionLeaf):
             shaper=run.engine.shaper if run.engine.profile == "slosh" else None,
         )
         self._share(odom)  # the guards judge this path, the robot's sweep, not a straight ray
+        self.cap_lifted, self.cap_relapses = False, 0  # a new way: its cap is counted afresh
 
     def replan_after_s(self) -> float:
         """How long a hold (or a stop short of something on the path) lasts before navigate
@@ -655,7 +656,6 @@ class Navigate(MotionLeaf):
                 self.feedback_message = "blocked: something on the path"
                 return Status.FAILURE
             if waited >= self.replan_after_s() - 1e-9 and now - self.planned_at >= REPLAN_S - 1e-9:
-                self.cap_lifted, self.cap_relapses = False, 0  # the new way may start
                 self.command()  # plans round the people seen now
                 return Status.RUNNING
         elif cap > 0.0:
