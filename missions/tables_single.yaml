@@ -21,7 +21,7 @@ tree:
         - force_success:  # a trip that failed (a table out of reach): back to the bar
             child:
               sequence:
-                - navigate: {to: bar}
+                - navigate: {to: bar, short_wait: 2 s}  # stopped short: round after 2 s
                 - next_orders: {wait_for: 60 s, max_tables: 1}
                 - load: {seconds_per_glass: 6 s}
-                - deliver: {seconds_per_glass: 3 s}
+                - deliver: {seconds_per_glass: 3 s, short_wait: 2 s}

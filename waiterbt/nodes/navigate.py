@@ -160,6 +160,15 @@ class Navigate(MotionLeaf):
             min=0.0,
             exclusive_min=True,
         ),
+        Param(
+            "short_wait",
+            "float",
+            "s",
+            math.inf,
+            "stopped short of someone on the path: plan a way round after at most this long"
+            " (inf: the guard's hold_timeout, else 3 s)",
+            min=0.0,
+        ),
     )
 
     @staticmethod
@@ -186,6 +195,7 @@ class Navigate(MotionLeaf):
         corner_cut: float,
         slosh_margin: float,
         blocked_timeout: float,
+        short_wait: float = math.inf,
     ):
         super().__init__(name)
         self.to = to
@@ -199,6 +209,7 @@ class Navigate(MotionLeaf):
         self.corner_cut_m = corner_cut
         self.slosh_margin = slosh_margin
         self.blocked_timeout_s = blocked_timeout
+        self.short_wait_s = short_wait
         self.planner: PathPlanner | None = None
         self.wide: PathPlanner | None = None
         self.touch: PathPlanner | None = None
@@ -630,7 +641,8 @@ class Navigate(MotionLeaf):
                 run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
                 self.feedback_message = "blocked: something on the path"
                 return Status.FAILURE
-            if waited >= self.replan_after_s() - 1e-9 and now - self.planned_at >= REPLAN_S - 1e-9:
+            wait = min(self.short_wait_s, self.replan_after_s())
+            if waited >= wait - 1e-9 and now - self.planned_at >= REPLAN_S - 1e-9:
                 self.command()  # plans round the people seen now
                 return Status.RUNNING
         elif cap > 0.0:

@@ -535,6 +535,7 @@ class Deliver(Leaf):
         _NAV["corner_cut"],
         _NAV["slosh_margin"],
         _NAV["blocked_timeout"],
+        _NAV["short_wait"],
     )
     check = staticmethod(Navigate.check)
 
@@ -550,6 +551,7 @@ class Deliver(Leaf):
         corner_cut: float,
         slosh_margin: float,
         blocked_timeout: float,
+        short_wait: float,
     ):
         super().__init__(name)
         self.seconds_per_glass = seconds_per_glass
@@ -565,6 +567,7 @@ class Deliver(Leaf):
             "corner_cut": corner_cut,
             "slosh_margin": slosh_margin,
             "blocked_timeout": blocked_timeout,
+            "short_wait": short_wait,
         }
         self.slosh_margin = slosh_margin
         #: table -> where (map frame) it last took its drinks, this run: standing guests keep
