@@ -61,6 +61,8 @@ class Corridor:
         #: per sensor: those directions and the blind wedges beside the cone, WEDGE_SHARE of
         #: the way to each neighbouring cone's edge (:meth:`wedges`), for people's echoes
         self.wide: list[tuple[tuple[float, float], ...]] = []
+        #: :meth:`_points` by (sensor, reading, wide)
+        self._cache: dict[tuple[int, float, bool], tuple[list[Vec], float, float, float]] = {}
         bearings = [math.radians(b) for b in robot.ir.bearings_deg]
         for b in bearings:
             rays = tuple((math.cos(b + d), math.sin(b + d)) for d in (-half, 0.0, half))
@@ -185,7 +187,13 @@ class Corridor:
         every sensor facing the first leg has no data. Echo points as in :meth:`nearest`
         (the edges and centre of each cone, across the wedges beside it with ``spread``,
         -inf at the sensor and at the minimum range); on the first leg only points ahead of
-        the centre count, as there."""
+        the centre count, as there.
+
+        Each point counts on the first leg (in order) it touches: that leg's reach is the
+        point's least, as a later leg starts no nearer than this one ends. A sensor whose
+        points all lie too far from every leg (:meth:`_points`' bounding disc) is passed
+        over, and a point is tested against ``expected`` only when it would be the nearest:
+        the same answer, bit for bit, for less work."""
         if len(path) < 2:
             return math.inf, None
         legs: list[tuple[float, float, float, float, float, float]] = []
@@ -203,6 +211,9 @@ class Corridor:
         hw2 = hw * hw
         best, which = math.inf, None
         facing = blind = 0
+        wide_all = spread is True
+        by_sensor = spread is not None and spread is not True and spread is not False
+        points_of = self._points
         for i, ((sx, sy, _), r) in enumerate(zip(self.sensors, ranges)):
             if sx * ux0 + sy * uy0 > 0.0:
                 facing += 1
@@ -210,11 +221,24 @@ class Corridor:
                     blind += 1
             if r != r or r == math.inf:
                 continue
-            rays = self._rays(i, spread)
-            points = [(sx + rr * dx, sy + rr * dy) for rr in self._reaches(r) for dx, dy in rays]
+            wide = wide_all or (by_sensor and bool(spread[i]))  # type: ignore[index]
+            points, cx, cy, rho = points_of(i, r, wide)
+            # the sensor's points lie within ``rho`` of (cx, cy): if that disc is clear of
+            # every leg's reach (``hw`` across it, from ``hw`` before its start -- on the
+            # first leg: ahead of the centre -- to ``hw`` past its end), no point touches
+            pad = hw + rho + _PAD_M
+            for k, (ax, ay, ux, uy, n, _s0) in enumerate(legs):
+                qx, qy = cx - ax, cy - ay
+                along = qx * ux + qy * uy
+                if (
+                    abs(qx * uy - qy * ux) < pad
+                    and along < n + pad
+                    and along > (-rho - _PAD_M if k == 0 else -pad)
+                ):
+                    break
+            else:
+                continue
             for px, py in points:
-                if expected and _near_polyline(px, py, expected, expected_m):
-                    continue
                 for k, (ax, ay, ux, uy, n, s0) in enumerate(legs):
                     if s0 >= best:
                         break
@@ -230,12 +254,43 @@ class Corridor:
                     if leave <= 0.0 or entry > n:
                         continue
                     reach = s0 + max(entry, 0.0)
-                    if reach < best:
+                    if reach < best and not (
+                        expected and _near_polyline(px, py, expected, expected_m)
+                    ):
                         best, which = reach, i
                     break
         if facing and blind == facing:
             return math.nan, None
         return max(best, 0.0), which
+
+    def _points(self, i: int, r: float, wide: bool) -> tuple[list[Vec], float, float, float]:
+        """The echo points of sensor ``i`` reading ``r`` (finite or -inf; relative to the
+        robot's centre: its cone, with ``wide`` the wedges beside it too, at each of
+        :meth:`_reaches`), and a disc (centre x, y and radius, a hair generous) holding
+        them all. Kept for the frame: a reading lasts several ticks and is judged several
+        times a tick."""
+        key = (i, r, wide)
+        hit = self._cache.get(key)
+        if hit is not None:
+            return hit
+        sx, sy, rays = self.sensors[i]
+        if wide:
+            rays = self.wide[i]
+        points = [(sx + rr * dx, sy + rr * dy) for rr in self._reaches(r) for dx, dy in rays]
+        xs = [p[0] for p in points]
+        ys = [p[1] for p in points]
+        cx, cy = (min(xs) + max(xs)) / 2.0, (min(ys) + max(ys)) / 2.0
+        rho = max(math.hypot(px - cx, py - cy) for px, py in points) + _PAD_M
+        if len(self._cache) >= 1024:
+            self._cache.clear()
+        out = self._cache[key] = (points, cx, cy, rho)
+        return out
+
+
+#: how generous the bounding discs of :meth:`Corridor.along_path` are (m): far above the
+#: rounding of a point's coordinates (metres, about 1e-16 relative), so a sensor passed over
+#: has no point that the test point by point would count
+_PAD_M = 1e-6
 
 
 def _near_polyline(px: float, py: float, poly: Sequence[Vec], within_m: float) -> bool:
