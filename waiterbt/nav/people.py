@@ -49,17 +49,100 @@ def unexplained_mask(
 
     The echo of sensor ``i`` is ``here + (radius_m + ranges[i])`` along its bearing (map
     frame); it is unexplained when it lies farther than ``explained_m`` from every outline.
-    Readings that are not finite (nothing seen, too close, dropped) are never unexplained."""
-    r = np.asarray(ranges, dtype=float)
-    out = np.zeros(len(r), dtype=bool)
-    ok = np.isfinite(r)
-    if not ok.any():
-        return out
-    reach = radius_m + r[ok]
-    b = bearings_rad[ok]
-    pts = np.column_stack([here[0] + reach * np.cos(b), here[1] + reach * np.sin(b)])
-    out[ok] = shapely.distance(outlines, shapely.points(pts)) > explained_m
+    Readings that are not finite (nothing seen, too close, dropped) are never unexplained.
+
+    The map does not move: its distance at the centre of the echo's cell of
+    :data:`CELL_M` (kept per map, :class:`_Cells`) is within half the cell's diagonal of
+    the echo's own, so only an echo whose cell lies about ``explained_m`` from an outline
+    is measured itself -- the same answer as measuring every echo."""
+    n = len(ranges)
+    out = np.zeros(n, dtype=bool)
+    cells = _Cells.of(outlines)
+    cos_b, sin_b = _Cells.trig(bearings_rad)
+    hx, hy = here
+    unsure: list[int] = []
+    xs: list[float] = []
+    ys: list[float] = []
+    for i in range(n):
+        r = ranges[i]
+        if r - r != 0.0:  # inf, -inf, NaN: not an echo to place
+            continue
+        reach = radius_m + r
+        x = hx + reach * cos_b[i]
+        y = hy + reach * sin_b[i]
+        d = cells.distance(x, y)
+        if d - _HALF_DIAGONAL_M > explained_m:
+            out[i] = True
+        elif d + _HALF_DIAGONAL_M >= explained_m:
+            unsure.append(i)
+            xs.append(x)
+            ys.append(y)
+    if unsure:
+        far = shapely.distance(outlines, shapely.points(xs, ys)) > explained_m
+        for i, f in zip(unsure, far.tolist()):
+            out[i] = f
     return out
+
+
+#: the side (m) of the cells :func:`unexplained_mask` keeps a map's distance for
+CELL_M = 0.05
+#: half a cell's diagonal, and a hair more (m): far above the rounding of a distance in
+#: a room's metres, so an echo decided by its cell is decided as its own distance would
+_HALF_DIAGONAL_M = CELL_M * math.sqrt(0.5) + 1e-6
+
+
+#: :meth:`_Cells.trig` by the bearings' bytes
+_TRIG: dict[bytes, tuple[list[float], list[float]]] = {}
+
+
+class _Cells:
+    """A map's distance (``outlines``, static) at the centres of the cells of
+    :data:`CELL_M` the echoes fall in, measured once a cell, and the sensors' bearings'
+    cosines and sines (as NumPy gives them), for :func:`unexplained_mask`."""
+
+    #: the last few maps' cells (a sweep's worker runs one room after another)
+    _maps: dict[int, _Cells] = {}
+    LIMIT = 4
+    #: cells kept per map before the oldest half is let go
+    CELLS = 200_000
+
+    def __init__(self, outlines: shapely.Geometry):
+        self.outlines = outlines  # kept: its id stays this map's
+        self.cells: dict[tuple[int, int], float] = {}
+
+    @classmethod
+    def of(cls, outlines: shapely.Geometry) -> _Cells:
+        maps = cls._maps
+        hit = maps.get(id(outlines))
+        if hit is None:
+            if len(maps) >= cls.LIMIT:
+                del maps[next(iter(maps))]
+            hit = maps[id(outlines)] = cls(outlines)
+        return hit
+
+    @staticmethod
+    def trig(bearings_rad: np.ndarray) -> tuple[list[float], list[float]]:
+        """``np.cos`` and ``np.sin`` of the bearings (rad), as floats, kept per bearings."""
+        key = bearings_rad.tobytes()
+        t = _TRIG.get(key)
+        if t is None:
+            if len(_TRIG) >= 16:
+                _TRIG.clear()
+            t = _TRIG[key] = (np.cos(bearings_rad).tolist(), np.sin(bearings_rad).tolist())
+        return t
+
+    def distance(self, x: float, y: float) -> float:
+        """The map's distance (m) at the centre of the cell holding (x, y)."""
+        key = (math.floor(x / CELL_M), math.floor(y / CELL_M))
+        d = self.cells.get(key)
+        if d is None:
+            cells = self.cells
+            if len(cells) >= self.CELLS:
+                for k in list(cells)[: len(cells) // 2]:
+                    del cells[k]
+            cx, cy = (key[0] + 0.5) * CELL_M, (key[1] + 0.5) * CELL_M
+            d = cells[key] = float(shapely.distance(self.outlines, shapely.Point(cx, cy)))
+        return d
 
 
 def unexplained_echoes(
