@@ -58,9 +58,13 @@ def unexplained_mask(
     n = len(ranges)
     out = np.zeros(n, dtype=bool)
     cells = _Cells.of(outlines)
+    known = cells.cells
     cos_b, sin_b = _Cells.trig(bearings_rad)
     hx, hy = here
+    # measured in one call: the echoes near explained_m, and those in a cell not yet known
+    # with that cell's centre (-1 - key's place in ``fresh``)
     unsure: list[int] = []
+    fresh: list[tuple[int, int]] = []
     xs: list[float] = []
     ys: list[float] = []
     for i in range(n):
@@ -70,22 +74,31 @@ def unexplained_mask(
         reach = radius_m + r
         x = hx + reach * cos_b[i]
         y = hy + reach * sin_b[i]
-        d = cells.distance(x, y)
-        if d - _HALF_DIAGONAL_M > explained_m:
+        key = (math.floor(x / CELL_M), math.floor(y / CELL_M))
+        d = known.get(key)
+        if d is None:
+            fresh.append(key)
+        elif d - _HALF_DIAGONAL_M > explained_m:
             out[i] = True
-        elif d + _HALF_DIAGONAL_M >= explained_m:
-            unsure.append(i)
-            xs.append(x)
-            ys.append(y)
+            continue
+        elif d + _HALF_DIAGONAL_M < explained_m:
+            continue
+        unsure.append(i)
+        xs.append(x)
+        ys.append(y)
     if unsure:
-        far = shapely.distance(outlines, shapely.points(xs, ys)) > explained_m
-        for i, f in zip(unsure, far.tolist()):
-            out[i] = f
+        for kx, ky in fresh:
+            xs.append((kx + 0.5) * CELL_M)
+            ys.append((ky + 0.5) * CELL_M)
+        dist = shapely.distance(outlines, shapely.points(xs, ys)).tolist()
+        for i, d in zip(unsure, dist):
+            out[i] = d > explained_m
+        cells.keep(fresh, dist[len(unsure) :])
     return out
 
 
 #: the side (m) of the cells :func:`unexplained_mask` keeps a map's distance for
-CELL_M = 0.05
+CELL_M = 0.1
 #: half a cell's diagonal, and a hair more (m): far above the rounding of a distance in
 #: a room's metres, so an echo decided by its cell is decided as its own distance would
 _HALF_DIAGONAL_M = CELL_M * math.sqrt(0.5) + 1e-6
@@ -131,18 +144,13 @@ class _Cells:
             t = _TRIG[key] = (np.cos(bearings_rad).tolist(), np.sin(bearings_rad).tolist())
         return t
 
-    def distance(self, x: float, y: float) -> float:
-        """The map's distance (m) at the centre of the cell holding (x, y)."""
-        key = (math.floor(x / CELL_M), math.floor(y / CELL_M))
-        d = self.cells.get(key)
-        if d is None:
-            cells = self.cells
-            if len(cells) >= self.CELLS:
-                for k in list(cells)[: len(cells) // 2]:
-                    del cells[k]
-            cx, cy = (key[0] + 0.5) * CELL_M, (key[1] + 0.5) * CELL_M
-            d = cells[key] = float(shapely.distance(self.outlines, shapely.Point(cx, cy)))
-        return d
+    def keep(self, keys: list[tuple[int, int]], distances: list[float]) -> None:
+        """Keep the map's distances (m) at the centres of the cells ``keys``."""
+        cells = self.cells
+        if len(cells) + len(keys) > self.CELLS:
+            for k in list(cells)[: len(cells) // 2]:
+                del cells[k]
+        cells.update(zip(keys, distances))
 
 
 def unexplained_echoes(
