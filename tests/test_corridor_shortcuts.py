@@ -106,7 +106,7 @@ def test_along_path_counts_an_echo_just_inside_the_swept_disc_and_not_one_just_o
     c = Corridor(DEFAULT)
     hw = DEFAULT.radius_m + 0.05
     sx, sy, cone = c.sensors[3]
-    for dx, dy in cone:
+    for _dx, dy in cone:
         for off in (-1e-9, 1e-9):
             # the reading that puts this ray's point at lateral hw + off
             r = (hw + off - sy) / dy if dy > 0 else None
@@ -121,22 +121,36 @@ def test_along_path_counts_an_echo_just_inside_the_swept_disc_and_not_one_just_o
 
 def test_along_path_works_out_a_frames_echo_points_once():
     c = Corridor(DEFAULT)
-    calls = []
+    lists = []
     points = c._points
 
-    def counted(i, r, wide):
-        calls.append((i, r, wide))
-        return points(i, r, wide)
+    def kept(i, r, wide):
+        lists.append(points(i, r, wide))
+        return lists[-1]
 
-    c._points = counted  # type: ignore[method-assign]
-    ranges = [0.4, INF, 0.6, 0.2, INF, INF, -INF, 0.9]
-    first = c.along_path(ranges, [(0.0, 0.0), (1.0, 0.2)])
-    n = len(calls)
-    assert c.along_path(ranges, [(0.0, 0.0), (0.5, -0.4)]) is not None
-    assert c.along_path(ranges, [(0.0, 0.0), (1.0, 0.2)]) == first
-    # the same readings again: the kept points, not new ones
-    assert len({call for call in calls}) == n
-    assert c._points(3, 0.2, False) is c._points(3, 0.2, False)
+    c._points = kept  # type: ignore[method-assign]
+    ranges = [0.4, INF, 0.6, 0.2, 0.1, INF, -INF, 0.9]
+    path = [(0.0, 0.0), (1.0, 0.2), (1.2, -0.8)]
+    first = c.along_path(ranges, path)
+    built = [id(p) for p in lists]
+    assert built  # some sensor's points were needed
+    assert c.along_path(ranges, path) == first
+    # the same frame again: the points kept, no list built anew
+    assert [id(p) for p in lists[len(built) :]] == built
+
+
+def test_a_sensor_passed_over_has_no_point_in_the_corridor():
+    # every sensor's disc (axes) holds its points: a point farther from the disc's centre
+    # than its radius would let along_path pass over a sensor with a point on the path
+    c = Corridor(DEFAULT)
+    for i, (sx, sy, cone) in enumerate(c.sensors):
+        ex, ey, narrow, wide = c.axes[i]
+        for r in (0.0, 0.05, 0.3, 1.2, -INF):
+            for rays, stray in ((cone, narrow), (c.wide[i], wide)):
+                rc = 0.5 * c.min_range_m if r == -INF else r
+                rho = c.min_range_m * (stray + 0.5) if r == -INF else r * stray
+                for px, py in c._points(i, r, rays is c.wide[i]):
+                    assert math.hypot(px - (sx + rc * ex), py - (sy + rc * ey)) <= rho + 1e-12
 
 
 # --- the people filter: the map's distance per cell ----------------------------------------
@@ -163,9 +177,7 @@ def test_the_mask_is_the_maps_distance_on_random_frames(explained_m):
     rng = np.random.default_rng(10)
     for _ in range(1500):
         here = (float(rng.uniform(0.3, 5.7)), float(rng.uniform(0.3, 3.7)))
-        ranges = [
-            float(rng.choice([INF, math.nan, -INF, rng.uniform(0.0, 1.2)])) for _ in range(8)
-        ]
+        ranges = [float(rng.choice([INF, math.nan, -INF, rng.uniform(0.0, 1.2)])) for _ in range(8)]
         mask = unexplained_mask(WALLS, here, ranges, BEARINGS, DEFAULT.radius_m, explained_m)
         assert mask.dtype == bool
         assert np.array_equal(mask, plain_mask(here, ranges, explained_m)), (here, ranges)

@@ -62,12 +62,21 @@ class Corridor:
         #: the way to each neighbouring cone's edge (:meth:`wedges`), for people's echoes
         self.wide: list[tuple[tuple[float, float], ...]] = []
         #: :meth:`_points` by (sensor, reading, wide)
-        self._cache: dict[tuple[int, float, bool], tuple[list[Vec], float, float, float]] = {}
+        self._cache: dict[tuple[int, float, bool], list[Vec]] = {}
         bearings = [math.radians(b) for b in robot.ir.bearings_deg]
         for b in bearings:
             rays = tuple((math.cos(b + d), math.sin(b + d)) for d in (-half, 0.0, half))
             self.sensors.append((self.radius_m * math.cos(b), self.radius_m * math.sin(b), rays))
             self.wide.append(rays + self.wedges(b, bearings, half))
+        #: per sensor: its cone's axis and, for its cone and with the wedges, how far its echo
+        #: points lie from the axis's point at the same range, per metre of range (a hair
+        #: more): a disc round that point holds them all (:meth:`along_path`)
+        self.axes: list[tuple[float, float, float, float]] = []
+        for b, (_, _, rays), wide in zip(bearings, self.sensors, self.wide):
+            ax, ay = math.cos(b), math.sin(b)
+            narrow = max(math.hypot(dx - ax, dy - ay) for dx, dy in rays) + 1e-9
+            spread = max(math.hypot(dx - ax, dy - ay) for dx, dy in wide) + 1e-9
+            self.axes.append((ax, ay, narrow, spread))
 
     @staticmethod
     def wedges(
@@ -156,6 +165,21 @@ class Corridor:
             rays = self._rays(i, spread)
             if not front and rays is self.sensors[i][2] and r != -math.inf:
                 continue  # a sensor on the back half sees nothing the robot moves into
+            # a disc holding the sensor's points (as in :meth:`along_path`) wholly behind the
+            # centre or beside the corridor: none of them counts
+            ex, ey, narrow, spread_k = self.axes[i]
+            if r == -math.inf:
+                rc = 0.5 * self.min_range_m
+                rho = self.min_range_m * (
+                    (narrow if rays is self.sensors[i][2] else spread_k) + 0.5
+                )
+            else:
+                rc = r if r > 0.0 else 0.0
+                rho = rc * (narrow if rays is self.sensors[i][2] else spread_k)
+            cx, cy = sx + rc * ex, sy + rc * ey
+            rho += 2.0 * _PAD_M
+            if cx * ux + cy * uy <= -rho or abs(cx * uy - cy * ux) >= half_width + rho:
+                continue
             for rr in self._reaches(r):
                 for dx, dy in rays:
                     px, py = sx + rr * dx, sy + rr * dy
@@ -191,8 +215,8 @@ class Corridor:
 
         Each point counts on the first leg (in order) it touches: that leg's reach is the
         point's least, as a later leg starts no nearer than this one ends. A sensor whose
-        points all lie too far from every leg (:meth:`_points`' bounding disc) is passed
-        over, and a point is tested against ``expected`` only when it would be the nearest:
+        points all lie too far from every leg (a disc round them, from :attr:`axes`) is
+        passed over, and a point is tested against ``expected`` only when it would be the nearest:
         the same answer, bit for bit, for less work."""
         if len(path) < 2:
             return math.inf, None
@@ -213,7 +237,7 @@ class Corridor:
         facing = blind = 0
         wide_all = spread is True
         by_sensor = spread is not None and spread is not True and spread is not False
-        points_of = self._points
+        points_of, axes, low = self._points, self.axes, self.min_range_m
         for i, ((sx, sy, _), r) in enumerate(zip(self.sensors, ranges)):
             if sx * ux0 + sy * uy0 > 0.0:
                 facing += 1
@@ -222,7 +246,15 @@ class Corridor:
             if r != r or r == math.inf:
                 continue
             wide = wide_all or (by_sensor and bool(spread[i]))  # type: ignore[index]
-            points, cx, cy, rho = points_of(i, r, wide)
+            ex, ey, narrow, spread_k = axes[i]
+            stray = spread_k if wide else narrow
+            if r == -math.inf:  # points at the sensor and at the minimum range
+                rc = 0.5 * low
+                rho = low * (stray + 0.5) + _PAD_M
+            else:
+                rc = r if r > 0.0 else 0.0
+                rho = rc * stray + _PAD_M
+            cx, cy = sx + rc * ex, sy + rc * ey
             # the sensor's points lie within ``rho`` of (cx, cy): if that disc is clear of
             # every leg's reach (``hw`` across it, from ``hw`` before its start -- on the
             # first leg: ahead of the centre -- to ``hw`` past its end), no point touches
@@ -238,7 +270,7 @@ class Corridor:
                     break
             else:
                 continue
-            for px, py in points:
+            for px, py in points_of(i, r, wide):
                 for k, (ax, ay, ux, uy, n, s0) in enumerate(legs):
                     if s0 >= best:
                         break
@@ -263,28 +295,21 @@ class Corridor:
             return math.nan, None
         return max(best, 0.0), which
 
-    def _points(self, i: int, r: float, wide: bool) -> tuple[list[Vec], float, float, float]:
+    def _points(self, i: int, r: float, wide: bool) -> list[Vec]:
         """The echo points of sensor ``i`` reading ``r`` (finite or -inf; relative to the
-        robot's centre: its cone, with ``wide`` the wedges beside it too, at each of
-        :meth:`_reaches`), and a disc (centre x, y and radius, a hair generous) holding
-        them all. Kept for the frame: a reading lasts several ticks and is judged several
-        times a tick."""
+        robot's centre): its cone, with ``wide`` the wedges beside it too, at each of
+        :meth:`_reaches`. Kept for the frame: a frame is judged several times a tick."""
         key = (i, r, wide)
-        hit = self._cache.get(key)
-        if hit is not None:
-            return hit
-        sx, sy, rays = self.sensors[i]
-        if wide:
-            rays = self.wide[i]
-        points = [(sx + rr * dx, sy + rr * dy) for rr in self._reaches(r) for dx, dy in rays]
-        xs = [p[0] for p in points]
-        ys = [p[1] for p in points]
-        cx, cy = (min(xs) + max(xs)) / 2.0, (min(ys) + max(ys)) / 2.0
-        rho = max(math.hypot(px - cx, py - cy) for px, py in points) + _PAD_M
-        if len(self._cache) >= 1024:
-            self._cache.clear()
-        out = self._cache[key] = (points, cx, cy, rho)
-        return out
+        points = self._cache.get(key)
+        if points is None:
+            sx, sy, rays = self.sensors[i]
+            if wide:
+                rays = self.wide[i]
+            points = [(sx + rr * dx, sy + rr * dy) for rr in self._reaches(r) for dx, dy in rays]
+            if len(self._cache) >= 1024:
+                self._cache.clear()
+            self._cache[key] = points
+        return points
 
 
 #: how generous the bounding discs of :meth:`Corridor.along_path` are (m): far above the
