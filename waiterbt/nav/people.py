@@ -113,11 +113,12 @@ class _Cells:
     :data:`CELL_M` the echoes fall in, measured once a cell, and the sensors' bearings'
     cosines and sines (as NumPy gives them), for :func:`unexplained_mask`."""
 
-    #: the last few maps' cells (a sweep's worker runs one room after another)
+    #: the last few maps' cells (every `navigate` and `seek_guest` builds its own outlines, and
+    #: a sweep's worker runs one room after another)
     _maps: dict[int, _Cells] = {}
-    LIMIT = 4
+    LIMIT = 16
     #: cells kept per map before the oldest half is let go
-    CELLS = 200_000
+    CELLS = 50_000
 
     def __init__(self, outlines: shapely.Geometry):
         self.outlines = outlines  # kept: its id stays this map's
