@@ -63,6 +63,9 @@ def test_stale_odometry_stops_the_robot_every_time(tmp_path, capsys):
             assert code == 3, (run, line)
             assert "ros2 on /odom: no nav_msgs/msg/Odometry for" in line, (run, line)
             assert state["last_cmd"] == [0.0, 0.0], (run, state)
+            # the fault was the silence, not odometry that went stale before it (a run at
+            # 34fe0d8 in CI: no silence sent, the driver's fault line still named /odom)
+            assert state["silenced_at"] is not None, (run, line, state)
             first_zero = state["first_zero_after_silence"] - state["silenced_at"]
             assert first_zero <= max_age + DT + SLACK_S, (run, first_zero)
             assert json.loads(summary.read_text())["status"] == "fault"
