@@ -210,32 +210,11 @@ def test_stuck_against_someone_pressed_to_the_robot_steps_aside_rather_than_free
     assert summary["collisions"] == 0 and not summary["spilled"]
 
 
-def test_a_cap_that_stops_the_robot_each_time_it_sets_off_is_a_stop_short(monkeypatch):
-    # ballroom evening seed 199 with the guard's at-rest wait: `navigate` to the bar stood
-    # beside a guest off the path's corner; at rest the path ahead was clear (no cap), the
-    # follower set off towards its corner, and one tick later the cap along the motion said
-    # 0 for the guest: the robot crept 0.1 mm a cycle for 110 s, never "stopped short", and
-    # the run ended `held` at 456.9 s. Now the cap falling to 0 again each time it sets off
-    # is a stop short: it waits, plans round the guest, and the evening goes on
-    import waiterbt
-    import waiterbt.nodes.navigate as navigate
-
-    def evening(relapses: float) -> dict:
-        monkeypatch.setattr(navigate, "CAPPED_RELAPSES", relapses)
-        mission = waiterbt.load_mission(ROOT / "missions" / "evening.yaml")
-        world = ROOT / "missions" / "worlds" / "ballroom_random.yaml"
-        return waiterbt.run_mission(mission, seed=199, world=world, duration=470).as_dict()
-
-    relapses = navigate.CAPPED_RELAPSES
-    before = evening(math.inf)
-    assert before["status"] == "held"
-    summary = evening(relapses)
-    assert summary["status"] == "completed"
-    assert summary["collisions"] == 0 and not summary["spilled"]
-
-
 class _Still:
-    """The little of a run ``Navigate._capped`` reads: the pose and the clock."""
+    """The little of a run ``Navigate._capped`` reads: the pose and the clock. (Ballroom
+    evening seed 199, on a guard that waited for the base to stop coasting -- tried and taken
+    out again, docs/benchmarks.md -- crept 0.1 mm a cycle beside a guest for 110 s: at rest
+    the cap said go, one tick after setting off 0.)"""
 
     def __init__(self) -> None:
         self.at, self.t = (0.0, 0.0), 0.0
