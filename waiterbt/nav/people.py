@@ -262,7 +262,11 @@ def escape_path(
     leaves free; failing that, a shuffle of up to 0.1 m where the corridor is clear for more
     than 0.35 m (the guests round the robot move, and a new place may open a way); None if
     there is not even that (wait, and look again). ``spread``: as for
-    :func:`first_leg_clear`."""
+    :func:`first_leg_clear`. A robot standing inside the planner's inflated obstacles (nearer
+    the furniture than the clearance) steps only where the map keeps its centre as far from
+    the furniture as it stands (:meth:`~waiterbt.nav.planner.PathPlanner.leaves_safely`):
+    the IR's cones leave 28 degree gaps, and a step they judged clear took a robot standing
+    0.41 m from a pillar's face past the pillar's corner (``docs/navigation.md``)."""
     for need, longest in ((CLEAR_START_M, 0.3), (SHUFFLE_CLEAR_M, SHUFFLE_M)):
         best, best_free = None, need
         for k in range(16):
@@ -271,7 +275,9 @@ def escape_path(
             if free == free and free > best_free:  # NaN: unknown, never chosen
                 step = min(longest, free - need + 0.1 if longest > SHUFFLE_M else free - need)
                 end = (here[0] + step * math.cos(a), here[1] + step * math.sin(a))
-                if planner.sees(here, end) or not planner.is_free(here):
+                if planner.sees(here, end) or (
+                    not planner.is_free(here) and planner.leaves_safely(here, end)
+                ):
                     best, best_free = (a, step), free
         if best is not None:
             a, step = best

@@ -32,7 +32,7 @@ from waiterbt.world.shapes import Shape, Vec
 #: segments per quarter circle of a grown corner or table
 QUAD_SEGS = 4
 #: how much nearer to the map than where it stands a leg out of the inflated obstacles may
-#: take the robot (m): :meth:`PathPlanner._leaves_safely`
+#: take the robot (m): :meth:`PathPlanner.leaves_safely`
 LEAVE_SLACK_M = 0.01
 
 #: ``navigate``'s simplified paths may pass this much nearer than ``inflate_m`` (m): enough
@@ -144,7 +144,7 @@ class PathPlanner:
         path_start = [a]
         if not self.is_free(a):
             out = self.nearest_free(a)
-            if not self._leaves_safely(a, out):
+            if not self.leaves_safely(a, out):
                 return None
             a = out
             path_start.append(a)
@@ -169,7 +169,7 @@ class PathPlanner:
             g.remove_nodes_from(["a", "b"])
         return self.simplify(_dedupe(path_start + xy))
 
-    def _leaves_safely(self, a: Vec, out: Vec) -> bool:
+    def leaves_safely(self, a: Vec, out: Vec) -> bool:
         """Whether the straight leg from ``a`` (inside the inflated obstacles) to ``out``
         (the nearest free point) keeps the robot's centre as far from the map's objects and
         walls as it is at ``a``, or at least ``inflate_m``, within 1 cm (``LEAVE_SLACK_M``).
