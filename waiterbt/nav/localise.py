@@ -255,3 +255,41 @@ def localiser(run: object) -> MapLocaliser | None:
         loc = MapLocaliser(nav_map, run.robot)  # type: ignore[attr-defined]
         setattr(run, "_map_localiser", loc)  # noqa: B010 - per-run state, not a context field
     return loc
+
+
+def to_map(run: object, odom: Sequence[float]) -> tuple[float, float]:
+    """``odom`` (odometry frame) in the map frame through the run's correction: what every
+    node that plans on the map or places an echo on it converts the belief with, so that
+    ``navigate``, ``seek_guest`` and ``guest_ahead`` share one estimate of where the robot
+    is. Without a correction yet (no map), the start offset alone."""
+    loc = localiser(run)
+    if loc is not None:
+        return loc.to_map(odom)
+    nav_map = run.nav_map  # type: ignore[attr-defined]
+    return (float(odom[0]) + nav_map.start[0], float(odom[1]) + nav_map.start[1])
+
+
+def to_odometry(run: object, p: Sequence[float]) -> tuple[float, float]:
+    """``p`` (map frame) in the odometry frame through the run's correction (the inverse of
+    :func:`to_map`): a path planned on the map is followed in the odometry frame."""
+    loc = localiser(run)
+    if loc is not None:
+        return loc.to_odometry(p)
+    nav_map = run.nav_map  # type: ignore[attr-defined]
+    return (float(p[0]) - nav_map.start[0], float(p[1]) - nav_map.start[1])
+
+
+def localise(run: object) -> tuple[float, float]:
+    """Fold the run's latest observation into its map correction; returns how far (m, in
+    the odometry frame) a path being followed moves with the applied correction's change
+    -- (0, 0) when it did not change, or when there is no map or observation. Called by
+    the node that drives, every tick: a second call in the same tick changes nothing (the
+    frame is no longer new and no time has passed)."""
+    loc = localiser(run)
+    obs = getattr(run, "obs", None)
+    if loc is None or obs is None:
+        return (0.0, 0.0)
+    before = loc.applied
+    loc.update(run.clock.now(), run.pose(), obs.ranges)  # type: ignore[attr-defined]
+    dx, dy = (float(v) for v in before - loc.applied)
+    return (dx, dy)

@@ -53,13 +53,14 @@ class GuestAhead(Leaf):
         run = self.run
         if run.nav_map is None or run.obs is None:
             return Status.FAILURE
+        from waiterbt.nav.localise import to_map
         from waiterbt.nav.people import guest_in_front, map_outlines, unexplained_mask
 
         if self.outlines is None:
             require()
             self.outlines = map_outlines(run.nav_map)
         obs = run.obs
-        here = run.nav_map.to_map(run.pose())
+        here = to_map(run, run.pose())  # corrected, as the roam's (waiterbt/nav/localise.py)
         r = run.robot.radius_m
         ranges, bearings = obs.ranges, self._bearings
         mask = unexplained_mask(self.outlines, here, ranges, bearings, r, self.explained_m)

@@ -15,7 +15,7 @@ from waiterbt.core.params import Param, ParamMarks
 from waiterbt.motion.slosh import Glass
 from waiterbt.nav import require
 from waiterbt.nav.follow import PathFollower, corner_room, wider_corners
-from waiterbt.nav.localise import localiser
+from waiterbt.nav.localise import localise, to_map, to_odometry
 from waiterbt.nodes.base import MotionLeaf
 from waiterbt.world.places import NavMap
 
@@ -849,22 +849,15 @@ class Navigate(MotionLeaf):
         self._share([(bx, by), end], closing=True, expected_m=abs(off) + EXPECTED_SPARE_M)
 
     def _to_map(self, odom: tuple[float, float]) -> tuple[float, float]:
-        loc = localiser(self.run)  # corrected against the map (waiterbt/nav/localise.py)
-        return loc.to_map(odom) if loc is not None else self.nav_map.to_map(odom)
+        return to_map(self.run, odom)  # corrected against the map (waiterbt/nav/localise.py)
 
     def _to_odom(self, p: tuple[float, float]) -> tuple[float, float]:
-        loc = localiser(self.run)
-        return loc.to_odometry(p) if loc is not None else self.nav_map.to_odometry(p)
+        return to_odometry(self.run, p)
 
     def _localise(self) -> None:
         """Fold this tick's IR into the map correction; a path being followed moves with the
         correction's (smoothed) change (docs/navigation.md#localisation-against-the-map)."""
-        loc, run = localiser(self.run), self.run
-        if loc is None or run.obs is None:
-            return
-        before = loc.applied
-        loc.update(run.clock.now(), run.pose(), run.obs.ranges)
-        dx, dy = (float(v) for v in before - loc.applied)
+        dx, dy = localise(self.run)
         if self.follower is not None and not self.closing and (dx or dy):
             # the guards get it again only if they judge it now (not a way round offered)
             mine = self.shared is not None and self.shared.points == tuple(self.follower.path)

@@ -12,6 +12,7 @@ from waiterbt.core.params import Param
 from waiterbt.motion.slosh import Glass
 from waiterbt.nav import require
 from waiterbt.nav.follow import PathFollower
+from waiterbt.nav.localise import localise, to_map, to_odometry
 from waiterbt.nodes.base import MotionLeaf
 from waiterbt.world.places import NavMap
 
@@ -220,7 +221,7 @@ class SeekGuest(MotionLeaf):
         if self.outlines is None:
             mask = np.zeros(len(ranges), dtype=bool)
         else:
-            here = self.nav_map.to_map(pose)
+            here = to_map(self.run, pose)
             mask = unexplained_mask(
                 self.outlines,
                 here,
@@ -259,7 +260,7 @@ class SeekGuest(MotionLeaf):
             return []
         from waiterbt.nav.people import unexplained_echoes
 
-        here = self.nav_map.to_map(run.pose())
+        here = to_map(run, run.pose())
         bearings, radius = self._bearings, run.robot.radius_m
         pts = unexplained_echoes(
             self.outlines, here, obs.ranges, bearings, radius, self.explained_m
@@ -277,10 +278,11 @@ class SeekGuest(MotionLeaf):
         if not self._ready():
             return Status.FAILURE
         run = self.run
+        self._localise()
         obs = run.obs
         if obs is not None and obs.ranges is not self._frame:  # a new IR frame
             self._frame = obs.ranges
-            here = self.nav_map.to_map(run.pose())
+            here = to_map(run, run.pose())
             self._look(here)
             echoes = self.unexplained()
             self._remember(echoes, here)
@@ -289,6 +291,17 @@ class SeekGuest(MotionLeaf):
         if self.target is not None:
             return self._close_in()
         return self._roam()
+
+    def _localise(self) -> None:
+        """Fold this tick's IR into the run's map correction, as ``navigate`` does: the
+        roam plans on the map too, and the odometry drifts (a roam of minutes that never
+        corrected it planned by a belief 16 cm off and brushed a table the guard's cones
+        passed over: ``docs/navigation.md#localisation-against-the-map``). A roaming path
+        being followed moves with the correction's change, and the guards get it again."""
+        dx, dy = localise(self.run)
+        if self.follower is not None and (dx or dy):
+            self.follower.path = [(x + dx, y + dy) for x, y in self.follower.path]
+            self._share(self.follower.path)
 
     def _corridor(self) -> Any:
         """The robot's IR corridor (:class:`~waiterbt.robot.corridor.Corridor`), built once."""
@@ -337,7 +350,7 @@ class SeekGuest(MotionLeaf):
     def _close_in(self) -> Status:
         run = self.run
         assert self.target is not None
-        here = self.nav_map.to_map(run.pose())
+        here = to_map(run, run.pose())
         gap = math.dist(here, self.target) - run.robot.radius_m
         dx, dy = self.target[0] - here[0], self.target[1] - here[1]
         n = math.hypot(dx, dy)
@@ -437,7 +450,7 @@ class SeekGuest(MotionLeaf):
                 run.engine.stop("smooth")
                 return Status.RUNNING
             glass = Glass.from_config(run.robot.glass)
-            odom = [self.nav_map.to_odometry(p) for p in path]
+            odom = [to_odometry(run, p) for p in path]
             self.follower = PathFollower(
                 odom,
                 run.engine.limits,
@@ -481,7 +494,7 @@ class SeekGuest(MotionLeaf):
         from waiterbt.nav.people import CLEAR_START_M, first_leg_clear
 
         ranges = run.obs.ranges if run.obs is not None else ()
-        here = self.nav_map.to_map(run.pose())
+        here = to_map(run, run.pose())
         spread = self._people(ranges, run.pose()) if len(ranges) else None
         self.roam_sighting = None
         for s in sorted(self.sightings, key=lambda s: math.dist(s[:2], here))[:_TRIES]:
