@@ -208,3 +208,57 @@ def test_stuck_against_someone_pressed_to_the_robot_steps_aside_rather_than_free
     ).as_dict()
     assert summary["status"] == "completed"
     assert summary["collisions"] == 0 and not summary["spilled"]
+
+
+class _Still:
+    """The little of a run ``Navigate._capped`` reads: the pose and the clock. (Ballroom
+    evening seed 199, on a guard that waited for the base to stop coasting -- tried and taken
+    out again, docs/benchmarks.md -- crept 0.1 mm a cycle beside a guest for 110 s: at rest
+    the cap said go, one tick after setting off 0.)"""
+
+    def __init__(self) -> None:
+        self.at, self.t = (0.0, 0.0), 0.0
+        self.clock = self
+
+    def pose(self) -> tuple[float, float]:
+        return self.at
+
+    def now(self) -> float:
+        return self.t
+
+
+def _capped_navigate(run: _Still):  # noqa: ANN202 - a Navigate without its mission
+    from waiterbt.nodes.navigate import Navigate
+
+    nav = object.__new__(Navigate)
+    nav.__dict__["run"] = run  # the node's run context, as setup() would give it
+    nav.capped_at, nav.cap_lifted, nav.cap_relapses, nav.relapsed_since = None, False, 0, None
+    return nav
+
+
+def test_the_cap_counts_as_0_once_it_falls_again_twice_where_the_robot_stands():
+    from waiterbt.nodes.navigate import CAPPED_AWAY_M, CAPPED_RELAPSES
+
+    run = _Still()
+    nav = _capped_navigate(run)
+    seen = []
+    for k in range(2 * CAPPED_RELAPSES + 2):  # 0 moving, lifted at rest, 0 again, ...
+        run.t = 0.1 * k
+        run.at = (0.0001 * k, 0.0)  # a tenth of a millimetre a cycle
+        seen.append(nav._capped(0.0 if k % 2 == 0 else math.inf))
+    assert seen[: 2 * CAPPED_RELAPSES] == [0.0, math.inf] * CAPPED_RELAPSES
+    assert seen[-1] == 0.0  # the third lift at the same spot: still 0
+    assert nav.relapsed_since == pytest.approx(0.1 * (2 * CAPPED_RELAPSES + 1))
+    run.at = (CAPPED_AWAY_M + 0.01, 0.0)  # the robot got away: the cap is the cap again
+    assert nav._capped(math.inf) == math.inf
+    assert nav.relapsed_since is None
+
+
+def test_a_cap_that_lifts_and_stays_lifted_is_never_counted_as_0():
+    run = _Still()
+    nav = _capped_navigate(run)
+    assert nav._capped(0.0) == 0.0  # a walker steps in front ...
+    for k in range(1, 50):  # ... and goes: the robot sets off and gets away
+        run.t, run.at = 0.05 * k, (0.01 * k, 0.0)
+        assert nav._capped(0.3) == 0.3
+    assert nav.capped_at is None

@@ -256,17 +256,24 @@ def escape_path(
     ranges: Sequence[float],
     here: Vec,
     spread: Sequence[bool] | None = None,
+    room_m: float = 0.0,
 ) -> list[Vec] | None:
     """Hemmed in (no path starts clear): a short step (up to 0.3 m) in the clearest of 16
     directions whose corridor is clear for more than ``CLEAR_START_M`` and whose end the map
     leaves free; failing that, a shuffle of up to 0.1 m where the corridor is clear for more
     than 0.35 m (the guests round the robot move, and a new place may open a way); None if
     there is not even that (wait, and look again). ``spread``: as for
-    :func:`first_leg_clear`. A robot standing inside the planner's inflated obstacles (nearer
-    the furniture than the clearance) steps only where the map keeps its centre as far from
-    the furniture as it stands (:meth:`~waiterbt.nav.planner.PathPlanner.leaves_safely`):
-    the IR's cones leave 28 degree gaps, and a step they judged clear took a robot standing
-    0.41 m from a pillar's face past the pillar's corner (``docs/navigation.md``)."""
+    :func:`first_leg_clear`. ``room_m`` (m, 0: off): no step heads into the map's furniture
+    or walls -- the map must leave the way free for ``room_m`` beyond the step's end (the
+    planner's inflated free space, straight on) -- a step that backs the robot against the
+    bar away from the guests round it leaves it a pocket whose only way out is back through
+    them (``docs/navigation.md#a-roam-never-hemmed-in``); a step past a table's corner is
+    taken. A robot standing inside the planner's inflated obstacles (nearer the furniture
+    than the clearance) steps only where the map keeps its centre as far from the furniture
+    as it stands (:meth:`~waiterbt.nav.planner.PathPlanner.leaves_safely`): the IR's cones
+    leave 28 degree gaps, and a step they judged clear took a robot standing 0.41 m from a
+    pillar's face past the pillar's corner (``docs/navigation.md``)."""
+    judge_room = room_m > 0.0 and planner.is_free(here)
     for need, longest in ((CLEAR_START_M, 0.3), (SHUFFLE_CLEAR_M, SHUFFLE_M)):
         best, best_free = None, need
         for k in range(16):
@@ -275,6 +282,11 @@ def escape_path(
             if free == free and free > best_free:  # NaN: unknown, never chosen
                 step = min(longest, free - need + 0.1 if longest > SHUFFLE_M else free - need)
                 end = (here[0] + step * math.cos(a), here[1] + step * math.sin(a))
+                if judge_room:
+                    on = step + room_m
+                    ahead = (here[0] + on * math.cos(a), here[1] + on * math.sin(a))
+                    if not planner.sees(here, ahead):
+                        continue  # into the furniture: a pocket
                 if planner.sees(here, end) or (
                     not planner.is_free(here) and planner.leaves_safely(here, end)
                 ):

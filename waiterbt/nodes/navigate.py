@@ -93,6 +93,14 @@ ARRIVED_BELIEF_M = 0.15
 PROGRESS_M = 0.5
 PROGRESS_S = 90.0
 PROGRESS_EVERY_S = 1.0
+#: the speed cap that says stop (0) only once the robot moves: at rest the way along the path
+#: is clear, the follower sets off, and the cap stops it again a tick later -- the robot
+#: creeps a tenth of a millimetre a cycle and never stands "stopped short" (ballroom evening
+#: seed 199: held after 110 s of it). The cap falling to 0 this many times again without the
+#: robot getting ``CAPPED_AWAY_M`` (m) from where it last fell is a stop short of something
+#: too (docs/navigation.md#slowing-down-before-people)
+CAPPED_RELAPSES = 2
+CAPPED_AWAY_M = 0.1
 #: where the planner round the people seen (0.3 m discs at their echoes, kept off by the full
 #: clearance) finds no path, a second plan models each person by their body -- a disc of
 #: ``PERSON_BODY_RADIUS_M`` (the largest guest) centred ``PERSON_BODY_M`` beyond the echo,
@@ -244,6 +252,15 @@ class Navigate(MotionLeaf):
         self.shared: Any = None
         #: stopped short of something on the path by the speed cap, since (mission s)
         self.capped_since: float | None = None
+        #: where the speed cap last fell to 0 (odometry; None: not since the robot got
+        #: ``CAPPED_AWAY_M`` from there), whether it has lifted since, and how often it fell
+        #: again after lifting
+        self.capped_at: tuple[float, float] | None = None
+        self.cap_lifted = False
+        self.cap_relapses = 0
+        #: since when the cap has counted as 0 that way (mission s; None: not): the plans
+        #: round it get ``blocked_timeout`` between them to take the robot away from there
+        self.relapsed_since: float | None = None
         self._bearings: np.ndarray | None = None  # the IR's bearings (rad)
         #: the last people mask worked out: (ranges, pose, mask)
         self._mask: tuple[Any, tuple[float, float], Any] | None = None
@@ -338,6 +355,8 @@ class Navigate(MotionLeaf):
     def initialise(self) -> None:
         self.held_since = None
         self.capped_since = None
+        self.capped_at, self.cap_lifted, self.cap_relapses = None, False, 0
+        self.relapsed_since = None
         self.no_path_since = None
         self.follower = None
         self.closing = False
@@ -546,6 +565,7 @@ class Navigate(MotionLeaf):
             shaper=run.engine.shaper if run.engine.profile == "slosh" else None,
         )
         self._share(odom)  # the guards judge this path, the robot's sweep, not a straight ray
+        self.cap_lifted, self.cap_relapses = False, 0  # a new way: its cap is counted afresh
 
     def replan_after_s(self) -> float:
         """How long a hold (or a stop short of something on the path) lasts before navigate
@@ -630,7 +650,12 @@ class Navigate(MotionLeaf):
             if now - self.planned_at >= REPLAN_S - 1e-9:
                 self.command()
             return Status.RUNNING
-        cap = self._speed_cap()
+        cap = self._capped(self._speed_cap())
+        relapsed = self.relapsed_since
+        if relapsed is not None and now - relapsed >= self.blocked_timeout_s - 1e-9:
+            run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
+            self.feedback_message = "blocked: something on the path"
+            return Status.FAILURE
         if cap == 0.0 and not run.moving():
             # stopped short of something on the path: wait, then plan a way round it
             if self.capped_since is None:
@@ -653,6 +678,26 @@ class Navigate(MotionLeaf):
                 return Status.RUNNING
             return Status.SUCCESS if not self._close_by_ir() else Status.RUNNING
         return Status.RUNNING
+
+    def _capped(self, cap: float) -> float:
+        """The speed cap, 0 also while it keeps falling to 0 again as soon as the robot sets
+        off from rest (:data:`CAPPED_RELAPSES`): what it stops short of is there all the same."""
+        here = self.run.pose()
+        if self.capped_at is not None and math.dist(here, self.capped_at) >= CAPPED_AWAY_M:
+            self.capped_at, self.cap_lifted, self.cap_relapses = None, False, 0
+            self.relapsed_since = None
+        if cap == 0.0:
+            if self.capped_at is not None and self.cap_lifted:
+                self.cap_relapses += 1
+            self.capped_at, self.cap_lifted = here, False
+            return cap
+        if self.capped_at is not None:
+            self.cap_lifted = True
+            if self.cap_relapses >= CAPPED_RELAPSES:
+                if self.relapsed_since is None:
+                    self.relapsed_since = self.run.clock.now()
+                return 0.0
+        return cap
 
     def _no_progress(self, now: float) -> bool:
         """The progress watch: has the length of the map's own path from the belief to the

@@ -29,6 +29,10 @@ CELL_M = 1.0
 SECONDS_PER_M = 20.0
 #: roaming targets tried (best first) before stepping aside for this tick
 _TRIES = 12
+#: a step aside (hemmed in by people) is taken only where the map leaves the way free this
+#: far (m) beyond its end: not into the furniture's pockets
+#: (:func:`~waiterbt.nav.people.escape_path`)
+ESCAPE_ROOM_M = 0.35
 #: a guest nearer than this (m, rim to echo) is stepped back from before the approach, so
 #: the robot comes in towards them (an offer is made in front: docs/serving.md)
 BACK_OFF_GAP_M = 0.4
@@ -521,4 +525,4 @@ class SeekGuest(MotionLeaf):
                     return path
         from waiterbt.nav.people import escape_path
 
-        return escape_path(self._corridor(), planner, ranges, here, spread)
+        return escape_path(self._corridor(), planner, ranges, here, spread, ESCAPE_ROOM_M)
