@@ -146,7 +146,9 @@ def test_a_rosbag2_file_with_every_topic_and_full_schemas(cocktail):
 def test_one_cmd_vel_per_tick_equal_to_the_trace_and_zero_at_the_end(cocktail):
     rec, trace, summary = cocktail
     cmds = rec.messages["/cmd_vel"]
-    assert len(cmds) == summary["ticks"] == len(trace) == 12000
+    # 600 s of mission at 20 Hz, then the ticks that bring the robot to rest (node "stop")
+    assert len(cmds) == summary["ticks"] == len(trace)
+    assert sum(node != "stop" for node in trace["node"]) == 12000
     # the log times are the ticks' mission times (to the nanosecond)
     assert rec.times("/cmd_vel") == [round(t * 1e9) for t in trace["t"]]
     for (_t, twist), vx, vy in zip(cmds, trace["cmd_vx"], trace["cmd_vy"]):
@@ -200,7 +202,8 @@ def test_ranges_per_ir_frame_equal_the_trace_with_rep117_infinities(cocktail):
     rec, trace, _summary = cocktail
     row_at = {round(t * 1e9): i for i, t in enumerate(trace["t"])}
     frames = rec.messages["/ir/range_0"]
-    assert 12000 / 3.2 - 2 <= len(frames) <= 12000 / 3.2 + 2  # a frame each 0.16 s
+    ticks = len(trace["t"])
+    assert ticks / 3.2 - 2 <= len(frames) <= ticks / 3.2 + 2  # a frame each 0.16 s
     seen_inf = seen_neg = False
     for s in range(8):
         msgs = rec.messages[f"/ir/range_{s}"]
@@ -298,7 +301,8 @@ def test_events_and_the_world(cocktail):
     assert [e for e in events if e[1].split()[0] not in ("served", "outcome")] == traced
     # the room once a second, the guests at 10 Hz: decode the first 2 s and the last one
     raw = rec.raw["/world"]
-    assert len(raw) == 600 + 6000
+    seconds = round(summary["ticks"] * 0.05)  # the 600 s and the stop after them
+    assert seconds >= 600 and len(raw) == seconds + 10 * seconds
     early = [(t - rec.epoch, rec.decode("/world", t, d)) for t, d in raw if t - rec.epoch < 2e9]
     room = [(t, m) for t, m in early if any(k.ns == "tables" for k in m.markers)]
     guests = [(t, m) for t, m in early if all(k.ns == "guests" for k in m.markers)]

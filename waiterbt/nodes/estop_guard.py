@@ -24,6 +24,15 @@ STOP_SPARE_M = 0.03
 #: echo was closing (``docs/navigation.md#the-guards-blind-spots``); older, it is no data
 LOST_HOLD_S = 0.35
 
+#: the base is at rest when its measured speed (odometry) is below this (m/s) and no motion
+#: is commanded: the motors' lag lets it coast on after the command is zero (from 1 cm/s
+#: under a millimetre more with the 0.1 s lag)
+REST_M_S = 0.01
+
+#: at most this many motor lags (and half a second) from the commanded rest the base is taken
+#: to be at rest whatever the odometry says (a wheel's reading that never settles)
+COAST_LAGS = 5.0
+
 
 class EstopGuard(Leaf):
     """Stop the robot when something is closer than ``range`` in the direction of motion.
@@ -196,6 +205,8 @@ class EstopGuard(Leaf):
         #: the ranges read at the last tick, and whether a reading of them was lost
         self._read: tuple[float, ...] | None = None
         self._lost = False
+        #: when the commanded motion came to rest while the base still coasted (s; None: not)
+        self.coast_since: float | None = None
         self.held_heading = (0.0, 0.0)
         self.clear_since: float | None = None
         self.held_since = 0.0
@@ -298,6 +309,28 @@ class EstopGuard(Leaf):
             self.range_m, stopping_distance(speed, e.accel, e.jerk, lag) + STOP_SPARE_M + keep
         )
 
+    def at_rest(self) -> bool:
+        """Is the robot at rest: no motion commanded and the base measured below
+        :data:`REST_M_S`? The motors' lag lets the base coast on for a few tenths of a second
+        after the command reaches zero; a stop that ends at the command would start the next
+        motion (a restart, a hold's release) from a robot still rolling towards what it
+        stopped for (``docs/navigation.md#the-guards-blind-spots``). After
+        :data:`COAST_LAGS` motor lags (at least 0.5 s) at a commanded rest it is at rest."""
+        run = self.run
+        if run.moving():
+            self.coast_since = None
+            return False
+        obs = run.obs
+        vx, vy = obs.velocity if obs is not None else (0.0, 0.0)
+        if math.hypot(vx, vy) < REST_M_S:
+            self.coast_since = None
+            return True
+        now = run.clock.now()
+        if self.coast_since is None:
+            self.coast_since = now
+        wait = max(0.5, COAST_LAGS * run.robot.wheels.motor_lag_s)
+        return now - self.coast_since >= wait - 1e-9
+
     def blocked(self, vx: float, vy: float) -> bool:
         return self.why_blocked(vx, vy) is not None
 
@@ -321,7 +354,7 @@ class EstopGuard(Leaf):
             return self._resume()
         abort = self.mode == "abort"
         if self.stopping:
-            if run.moving():
+            if not self.at_rest():
                 return Status.RUNNING
             self.stopping = False
             return Status.FAILURE if abort else Status.SUCCESS
@@ -340,10 +373,11 @@ class EstopGuard(Leaf):
         if hold.state is HoldState.ABORTED:  # no motion node took the aborted hold: end it
             hold.release()
         if hold.held:
-            why = None if run.moving() else self.why_blocked(*self.held_heading)
+            rest = self.at_rest()
+            why = None if not rest else self.why_blocked(*self.held_heading)
             if why is not None:
                 hold.explain(f"estop_guard '{self.name}' holding: {why}")
-            if run.moving() or why is not None:
+            if not rest or why is not None:
                 self.clear_since = None
             elif self.clear_since is None:
                 self.clear_since = run.clock.now()
