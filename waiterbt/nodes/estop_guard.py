@@ -186,6 +186,9 @@ class EstopGuard(Leaf):
         self.range_m = range
         #: ((top speed, emergency accel, jerk, lag), keep): range_at's margin, worked out once
         self._keep: tuple[tuple[float, float, float, float], float] | None = None
+        #: range_at's last answer below the top speed: (speed, the _keep and range it used,
+        #: the answer)
+        self._within: tuple[float, tuple, float, float] | None = None
         self.mode = mode
         self.stop_kind = stop
         self.clear_for_s = clear_for
@@ -294,9 +297,20 @@ class EstopGuard(Leaf):
         keep = self._keep[1]
         if keep <= 0.0:
             return self.range_m
-        return min(
+        # the last answer: the speed holds from tick to tick while cruising below the top
+        last = self._within
+        if (
+            last is not None
+            and last[0] == speed
+            and last[1] is self._keep
+            and last[2] == self.range_m
+        ):
+            return last[3]
+        within = min(
             self.range_m, stopping_distance(speed, e.accel, e.jerk, lag) + STOP_SPARE_M + keep
         )
+        self._within = (speed, self._keep, self.range_m, within)
+        return within
 
     def blocked(self, vx: float, vy: float) -> bool:
         return self.why_blocked(vx, vy) is not None

@@ -63,6 +63,8 @@ class Corridor:
         self.wide: list[tuple[tuple[float, float], ...]] = []
         #: :meth:`_points` by (sensor, reading, wide)
         self._cache: dict[tuple[int, float, bool], list[Vec]] = {}
+        #: :meth:`nearest`'s last call: (ranges, vx, vy, margin, spread, answer)
+        self._nearest_last: tuple[Any, ...] | None = None
         bearings = [math.radians(b) for b in robot.ir.bearings_deg]
         for b in bearings:
             rays = tuple((math.cos(b + d), math.sin(b + d)) for d in (-half, 0.0, half))
@@ -144,7 +146,40 @@ class Corridor:
         margin_m: float = 0.05,
         spread: Sequence[bool] | bool | None = None,
     ) -> tuple[float, int | None]:
-        """:meth:`clearance` and the index of the sensor whose echo limits it (None if none)."""
+        """:meth:`clearance` and the index of the sensor whose echo limits it (None if none).
+
+        The answer of the last call is kept: the guard asks again at every tick of an IR
+        frame (a frame lasts about three ticks) along the same velocity, and the frame is
+        the same tuple (docs/benchmarks.md, "Issue 27, eleventh round")."""
+        # a tuple of readings and no list of spreads: neither can change under the key; a
+        # zero component is the same only with the same sign (-0.0 == 0.0)
+        if type(ranges) is tuple and (spread is None or spread is True or spread is False):
+            last = self._nearest_last
+            if (
+                last is not None
+                and last[0] is ranges
+                and last[1] == vx
+                and last[2] == vy
+                and last[3] == margin_m
+                and last[4] is spread
+                and (vx or math.copysign(1.0, vx) == math.copysign(1.0, last[1]))
+                and (vy or math.copysign(1.0, vy) == math.copysign(1.0, last[2]))
+            ):
+                return last[5]
+            out = self._nearest(ranges, vx, vy, margin_m, spread)
+            self._nearest_last = (ranges, vx, vy, margin_m, spread, out)
+            return out
+        return self._nearest(ranges, vx, vy, margin_m, spread)
+
+    def _nearest(
+        self,
+        ranges: Sequence[float],
+        vx: float,
+        vy: float,
+        margin_m: float,
+        spread: Sequence[bool] | bool | None,
+    ) -> tuple[float, int | None]:
+        """:meth:`nearest`, measured."""
         speed = math.hypot(vx, vy)
         if speed == 0.0:
             return math.inf, None
