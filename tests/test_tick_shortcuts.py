@@ -134,3 +134,16 @@ def test_range_at_works_out_a_speed_once(monkeypatch, speed):
     assert len(calls) == before
     guard.range_at(speed * 0.5)
     assert len(calls) == before + 1
+
+
+def test_emergency_limits_are_made_once_per_pair_of_limits():
+    from waiterbt.motion.engine import MotionEngine
+
+    engine = MotionEngine(Limits(0.3, 0.3, 0.5), emergency=Limits(0.5, 1.0, 5.0))
+    first = engine.emergency_limits
+    assert first == Limits(0.3, 1.0, 5.0)
+    assert engine.emergency_limits is first  # not a new Limits a call (every tick's guard)
+    engine.limits = Limits(0.2, 2.0, 0.5)  # the harder of each: the mission's accel now
+    assert engine.emergency_limits == Limits(0.2, 2.0, 5.0)
+    engine.emergency = Limits(0.5, 1.0, 9.0)
+    assert engine.emergency_limits == Limits(0.2, 2.0, 9.0)

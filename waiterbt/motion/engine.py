@@ -154,6 +154,8 @@ class MotionEngine:
         self.seed_profile = seed_profile
         self._limits = limits
         self._planner = Planner()
+        #: (emergency, limits, the emergency_limits of the two), made once per pair
+        self._emergency_of: tuple[Limits, Limits, Limits] | None = None
         self._intent: tuple = ("stop", "smooth")
         self._run = None  # the executor of the intent, built at the next step
         self._last: MotionState | None = None
@@ -176,7 +178,15 @@ class MotionEngine:
         """Limits of an emergency stop: the harder of ``emergency`` and the mission's accel and
         jerk, so an emergency stop is never gentler than a smooth one."""
         e, m = self.emergency, self._limits
-        return Limits(m.speed, max(e.accel, m.accel), max(e.jerk, m.jerk))
+        kept = self._emergency_of
+        # the guard asks every tick: one Limits (frozen) per pair of limits, not one a call
+        if kept is None or kept[0] is not e or kept[1] is not m:
+            kept = self._emergency_of = (
+                e,
+                m,
+                Limits(m.speed, max(e.accel, m.accel), max(e.jerk, m.jerk)),
+            )
+        return kept[2]
 
     @property
     def target_kind(self) -> str:
