@@ -7,11 +7,14 @@ and 45,000 lists in one simulated evening. The classes here do exactly what py_t
 do (the same calls in the same order, the same statuses) less the message, unless py_trees'
 debug logging is on (``py_trees.logging.level`` below ``INFO``), when they defer to
 py_trees and its messages are printed as before. Each keeps its py_trees class's name
-(``type(node).__name__`` is shown by the viewer and written to BT.CPP XML).
+(``type(node).__name__`` is shown by the viewer and written to BT.CPP XML). The composites'
+``tick`` is py_trees 2.6's less its ``f"{self.__class__.__name__}.tick()"`` messages
+(``tests/bt/test_quiet.py`` holds it to py_trees' own on random trees).
 """
 
 from __future__ import annotations
 
+import itertools
 import typing
 
 import py_trees
@@ -21,6 +24,8 @@ from py_trees import logging as pt_logging
 _STATUSES = tuple(common.Status)
 _RUNNING = common.Status.RUNNING
 _INVALID = common.Status.INVALID
+_SUCCESS = common.Status.SUCCESS
+_FAILURE = common.Status.FAILURE
 _INFO = pt_logging.Level.INFO
 
 
@@ -94,7 +99,51 @@ class QuietDecorator(py_trees.decorators.Decorator):
 
 
 class Sequence(py_trees.composites.Sequence):
-    """:class:`py_trees.composites.Sequence` less the message of its ``stop``."""
+    """:class:`py_trees.composites.Sequence` less the messages of its ``tick`` and ``stop``."""
+
+    def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
+        if _loud():
+            yield from super().tick()
+            return
+        # py_trees 2.6's Sequence.tick, less its two debug messages
+        index = 0
+        if self.status != _RUNNING:
+            self.current_child = self.children[0] if self.children else None
+            for child in self.children:
+                if child.status != _INVALID:
+                    child.stop(_INVALID)
+            self.initialise()
+        elif self.memory and self.current_child is not None:
+            index = self.children.index(self.current_child)
+        else:
+            self.current_child = self.children[0] if self.children else None
+        children = self.children
+        if not children:
+            self.current_child = None
+            self.stop(_SUCCESS)
+            yield self
+            return
+        for child in itertools.islice(children, index, None):
+            for node in child.tick():
+                yield node
+                if node is child and node.status != _SUCCESS:
+                    if not self.memory:
+                        for child in itertools.islice(children, index + 1, None):
+                            if child.status != _INVALID:
+                                child.stop(_INVALID)
+                    if node.status != _RUNNING:
+                        self.stop(node.status)
+                    else:
+                        self.status = node.status
+                    yield self
+                    return
+            try:
+                self.current_child = children[index + 1]
+                index += 1
+            except IndexError:
+                pass
+        self.stop(_SUCCESS)
+        yield self
 
     def stop(self, new_status: common.Status = _INVALID) -> None:
         if _loud():
@@ -104,7 +153,55 @@ class Sequence(py_trees.composites.Sequence):
 
 
 class Selector(py_trees.composites.Selector):
-    """:class:`py_trees.composites.Selector` less the message of its ``stop``."""
+    """:class:`py_trees.composites.Selector` less the messages of its ``tick`` and ``stop``."""
+
+    def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
+        if _loud():
+            yield from super().tick()
+            return
+        # py_trees 2.6's Selector.tick, less its two debug messages
+        if self.status != _RUNNING:
+            self.current_child = self.children[0] if self.children else None
+            self.initialise()
+        children = self.children
+        if not children:
+            self.current_child = None
+            self.stop(_FAILURE)
+            yield self
+            return
+        if self.memory:
+            assert self.current_child is not None
+            index = children.index(self.current_child)
+            for child in itertools.islice(children, None, index):
+                if child.status != _INVALID:
+                    child.stop(_INVALID)
+        else:
+            index = 0
+        previous = self.current_child
+        for child in itertools.islice(children, index, None):
+            for node in child.tick():
+                yield node
+                if node is child and (node.status == _RUNNING or node.status == _SUCCESS):
+                    self.current_child = child
+                    if previous is None or previous != self.current_child:
+                        # interrupted: invalidate everything at a lower priority
+                        passed = False
+                        for child in children:
+                            if passed and child.status != _INVALID:
+                                child.stop(_INVALID)
+                            passed = True if child == self.current_child else passed
+                    if node.status == _SUCCESS:
+                        self.stop(node.status)
+                    else:
+                        self.status = node.status
+                    yield self
+                    return
+        self.stop(_FAILURE)
+        try:
+            self.current_child = children[-1]
+        except IndexError:
+            self.current_child = None
+        yield self
 
     def stop(self, new_status: common.Status = _INVALID) -> None:
         if _loud():
