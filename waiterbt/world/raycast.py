@@ -108,6 +108,7 @@ class IRArray:
         self._guest_key: np.ndarray | None = None  # the guests' radii the next two are of
         self._guest_reach2 = np.zeros(0)
         self._guest_r2 = np.zeros(0)
+        self._guest_lists: tuple[list[float], list[float]] = ([], [])
 
     def _cull(self, x: float, y: float) -> None:
         """Keep the static shapes within reach of (x, y) + slack and precompute their terms."""
@@ -137,6 +138,9 @@ class IRArray:
         self._near_c, self._near_r = self._disc_c[keep], self._disc_r[keep]
         self._near_r2 = self._near_r * self._near_r
         self._discs = np.ascontiguousarray(np.column_stack([self._near_c, self._near_r2]))
+        # the fallback's circles when no guest is near, and the rows a near guest joins
+        self._near_x, self._near_y = self._discs[:, 0].copy(), self._discs[:, 1].copy()
+        self._disc_rows = self._discs.tolist()
 
     def true_ranges(self, x: float, y: float, guest_c: np.ndarray, guest_r: np.ndarray):
         """Exact range of each sensor in metres (inf when nothing is within reach)."""
@@ -151,6 +155,7 @@ class IRArray:
             self._guest_rr = np.ascontiguousarray(
                 np.column_stack([self._guest_r2, self._guest_reach2])
             )
+            self._guest_lists = (self._guest_r2.tolist(), self._guest_reach2.tolist())
         kernel = _kernel.KERNEL
         if kernel is None and _kernel.pending:
             _kernel.frame()
@@ -167,15 +172,24 @@ class IRArray:
             u = self._tu - (self._dp0 * x + self._dp1 * y) * inv
             hit = (t >= 0) & (u >= 0) & (u <= 1)
             best = _MIN(t, axis=1, where=hit, initial=np.inf)  # = where(hit, t, inf).min(1)
-        centres, r2 = self._near_c, self._near_r2
+        cx, cy, r2 = self._near_x, self._near_y, self._near_r2
         if len(guest_r):
-            rel0, rel1 = guest_c[:, 0] - x, guest_c[:, 1] - y
-            near = np.flatnonzero(rel0 * rel0 + rel1 * rel1 < self._guest_reach2)
-            if len(near):
-                centres = np.concatenate([centres, guest_c[near]])
-                r2 = np.concatenate([r2, self._guest_r2[near]])
+            # the guests within reach, in index order after the static discs: in plain floats
+            # (the same products and sums; two dozen guests cost less so than a dozen NumPy
+            # calls on them)
+            rows = None
+            g_r2, g_reach2 = self._guest_lists
+            for j, (gx, gy) in enumerate(guest_c.tolist()):
+                r0, r1 = gx - x, gy - y
+                if r0 * r0 + r1 * r1 < g_reach2[j]:
+                    if rows is None:
+                        rows = self._disc_rows.copy()
+                    rows.append([gx, gy, g_r2[j]])
+            if rows is not None:
+                circles = np.array(rows)
+                cx, cy, r2 = circles[:, 0], circles[:, 1], circles[:, 2]
         if len(r2):
-            dz0, dz1 = x - centres[:, 0], y - centres[:, 1]  # (C,)
+            dz0, dz1 = x - cx, y - cy  # (C,)
             bq = (self._d0 * dz0 + self._d1 * dz1) + self._off_d_col
             q = (
                 2.0 * (self._o0 * dz0 + self._o1 * dz1)
