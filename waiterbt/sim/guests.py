@@ -361,8 +361,11 @@ class Crowd:
             if len(rows):
                 self._step_some(rows, np.where(far, self.lod_s, self.period_s), robot_xy, robot_r)
         elif len(self._fine):
-            dt = np.full(len(self._fine), self.period_s)
-            self._step_some(self._fine, dt, robot_xy, robot_r)
+            fine = self._fine
+            if len(fine) <= FEW:  # _step_some's plain-float step, without the arrays
+                self._step_few(fine.tolist(), [self.period_s] * len(fine), robot_xy, robot_r)
+            else:
+                self._step_some(fine, np.full(len(fine), self.period_s), robot_xy, robot_r)
         self._steps += 1
 
     def _step_some(
