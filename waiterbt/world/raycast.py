@@ -174,9 +174,9 @@ class IRArray:
             best = _MIN(t, axis=1, where=hit, initial=np.inf)  # = where(hit, t, inf).min(1)
         cx, cy, r2 = self._near_x, self._near_y, self._near_r2
         if len(guest_r):
-            # the guests within reach, in index order after the static discs: in plain floats
-            # (the same products and sums; two dozen guests cost less so than a dozen NumPy
-            # calls on them)
+            # the guests within reach, in index order after the static discs, in plain floats
+            # (the same products and sums): two dozen guests cost less this way than the dozen
+            # NumPy calls on the crowd's arrays did
             rows = None
             g_r2, g_reach2 = self._guest_lists
             for j, (gx, gy) in enumerate(guest_c.tolist()):
