@@ -33,11 +33,16 @@ def _invalid(status: object, name: str) -> str:
     return f"A behaviour returned an invalid status, setting to INVALID [{status}][{name}]"
 
 
+def _loud() -> bool:
+    """Is py_trees' debug logging on (its messages printed)?"""
+    return pt_logging.level < _INFO
+
+
 class QuietBehaviour(py_trees.behaviour.Behaviour):
     """:class:`py_trees.behaviour.Behaviour` less its unread debug messages."""
 
     def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
-        if pt_logging.level < _INFO:  # debug logging on: py_trees' own
+        if _loud():
             yield from super().tick()
             return
         if self.status != _RUNNING:
@@ -52,7 +57,7 @@ class QuietBehaviour(py_trees.behaviour.Behaviour):
         yield self
 
     def stop(self, new_status: common.Status) -> None:
-        if pt_logging.level < _INFO:  # debug logging on: py_trees' own
+        if _loud():
             super().stop(new_status)
             return
         self.terminate(new_status)
@@ -66,7 +71,7 @@ class QuietDecorator(py_trees.decorators.Decorator):
     own methods first, this in place of ``Decorator``'s)."""
 
     def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
-        if pt_logging.level < _INFO:  # debug logging on: py_trees' own
+        if _loud():
             yield from super().tick()
             return
         if self.status != _RUNNING:
@@ -82,7 +87,7 @@ class QuietDecorator(py_trees.decorators.Decorator):
         yield self
 
     def stop(self, new_status: common.Status) -> None:
-        if pt_logging.level < _INFO:  # debug logging on: py_trees' own
+        if _loud():
             super().stop(new_status)
             return
         self.terminate(new_status)
@@ -97,7 +102,7 @@ class Sequence(py_trees.composites.Sequence):
     """:class:`py_trees.composites.Sequence` less the messages of its ``tick`` and ``stop``."""
 
     def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
-        if pt_logging.level < _INFO:  # debug logging on: py_trees' own
+        if _loud():
             yield from super().tick()
             return
         # py_trees 2.6's Sequence.tick, less its two debug messages
@@ -141,7 +146,7 @@ class Sequence(py_trees.composites.Sequence):
         yield self
 
     def stop(self, new_status: common.Status = _INVALID) -> None:
-        if pt_logging.level < _INFO:  # debug logging on: py_trees' own
+        if _loud():
             super().stop(new_status)
         else:
             py_trees.composites.Composite.stop(self, new_status)
@@ -151,7 +156,7 @@ class Selector(py_trees.composites.Selector):
     """:class:`py_trees.composites.Selector` less the messages of its ``tick`` and ``stop``."""
 
     def tick(self) -> typing.Iterator[py_trees.behaviour.Behaviour]:
-        if pt_logging.level < _INFO:  # debug logging on: py_trees' own
+        if _loud():
             yield from super().tick()
             return
         # py_trees 2.6's Selector.tick, less its two debug messages
@@ -199,7 +204,7 @@ class Selector(py_trees.composites.Selector):
         yield self
 
     def stop(self, new_status: common.Status = _INVALID) -> None:
-        if pt_logging.level < _INFO:  # debug logging on: py_trees' own
+        if _loud():
             super().stop(new_status)
         else:
             py_trees.composites.Composite.stop(self, new_status)
