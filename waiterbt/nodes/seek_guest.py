@@ -33,6 +33,9 @@ _TRIES = 12
 #: far (m) beyond its end: not into the furniture's pockets
 #: (:func:`~waiterbt.nav.people.escape_path`)
 ESCAPE_ROOM_M = 0.35
+#: ... until the robot has been hemmed in this long (s): then a step into a pocket is taken
+#: rather than none (a pressed guest and a wall left one way out, and it was refused)
+ESCAPE_ROOM_WAIT_S = 10.0
 #: a guest nearer than this (m, rim to echo) is stepped back from before the approach, so
 #: the robot comes in towards them (an offer is made in front: docs/serving.md)
 BACK_OFF_GAP_M = 0.4
@@ -122,6 +125,7 @@ class SeekGuest(MotionLeaf):
         self._bearings = np.zeros(0)
         self.backing = False  # stepping back from a guest that is too near
         self.roam_tried_at = -math.inf  # when no roaming path was found last (mission s)
+        self.hemmed_since: float | None = None  # no step aside found since (mission s)
         self.roam_cell: int | None = None  # the cell the roaming path heads for
         self.roam_estops = 0  # the run's e-stop count when that path was planned
         self.cells = np.zeros((0, 2))  # the free cells' centres (map frame)
@@ -508,6 +512,7 @@ class SeekGuest(MotionLeaf):
                 self._corridor(), ranges, path, CLEAR_START_M, spread
             ):
                 self.roam_cell, self.roam_sighting, self.roam_estops = None, s, run.counters.estops
+                self.hemmed_since = None
                 return path
         if len(self.cells):
             dist = np.sqrt(((self.cells - np.asarray(here)) ** 2).sum(axis=1))
@@ -522,7 +527,16 @@ class SeekGuest(MotionLeaf):
                     self._corridor(), ranges, path, CLEAR_START_M, spread
                 ):
                     self.roam_cell, self.roam_estops = int(i), run.counters.estops
+                    self.hemmed_since = None
                     return path
         from waiterbt.nav.people import escape_path
 
-        return escape_path(self._corridor(), planner, ranges, here, spread, ESCAPE_ROOM_M)
+        now = run.clock.now()
+        hemmed = self.hemmed_since
+        room = ESCAPE_ROOM_M if hemmed is None or now - hemmed < ESCAPE_ROOM_WAIT_S else 0.0
+        step = escape_path(self._corridor(), planner, ranges, here, spread, room)
+        if step is None:
+            self.hemmed_since = now if hemmed is None else hemmed
+        else:
+            self.hemmed_since = None
+        return step
