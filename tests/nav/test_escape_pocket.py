@@ -10,6 +10,7 @@ and the run was ``held`` after 60 s (``docs/navigation.md#a-roam-never-hemmed-in
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 import shapely
@@ -78,3 +79,27 @@ def test_a_way_out_away_from_the_bar_is_still_taken(planner):
     assert path is not None
     (x0, y0), (x1, y1) = path
     assert y1 < y0 - 0.05  # south, away from the bar
+
+
+def test_hemmed_in_for_long_the_room_gives_way(monkeypatch):
+    # ballroom evening seed 13 (the eleventh round's tree): two guests pressed against the
+    # robot's south side, the room's wall 0.3 m to the north, one way clear in the IR
+    # (west-south-west) that the escape room refuses: without the wait the robot stood 60 s
+    # and the run was `held` at 400.9 s; with it, it steps that way after 10 s and goes on
+    import waiterbt
+    import waiterbt.nodes.seek_guest as seek_guest
+
+    root = Path(__file__).resolve().parents[2]
+
+    def evening(wait_s: float) -> dict:
+        monkeypatch.setattr(seek_guest, "ESCAPE_ROOM_WAIT_S", wait_s)
+        mission = waiterbt.load_mission(root / "missions" / "evening.yaml")
+        world = root / "missions" / "worlds" / "ballroom_random.yaml"
+        return waiterbt.run_mission(mission, seed=13, world=world, duration=420).as_dict()
+
+    wait_s = seek_guest.ESCAPE_ROOM_WAIT_S
+    before = evening(math.inf)
+    assert before["status"] == "held"
+    summary = evening(wait_s)
+    assert summary["status"] == "completed"
+    assert summary["collisions"] == 0 and not summary["spilled"]
