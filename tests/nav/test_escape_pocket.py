@@ -103,3 +103,83 @@ def test_hemmed_in_for_long_the_room_gives_way(monkeypatch):
     summary = evening(wait_s)
     assert summary["status"] == "completed"
     assert summary["collisions"] == 0 and not summary["spilled"]
+
+
+TABLE_ROOM = """\
+world: table
+room: {width: 6, height: 6}
+robot: {start: [1, 1]}
+objects:
+  - table: {name: t, at: [3, 3], radius: 0.6}
+"""
+#: ballroom evening seed 139 at 250 s: the robot's centre 0.408 m from a 0.6 m table's rim
+#: (just outside the 0.40 m inflation), a guest pressed north-east (0.07 m) and one west
+#: (0.38 m); the IR clear only west-south-west, where a 0.3 m step passes the table 0.365 m
+#: off -- inside the inflation, 11.5 cm from the table by the map
+BESIDE = (2.899, 4.003)
+PRESSED = (0.38, math.inf, 0.07, 0.97, 1.18, 0.16, 0.23, math.inf)
+PRESSED_MASK = (True, False, True, False, True, False, False, False)
+
+
+@pytest.fixture
+def by_table(tmp_path):
+    path = tmp_path / "table.yaml"
+    path.write_text(TABLE_ROOM)
+    return PathPlanner(load_checked(path, parse_world), INFLATE_M)
+
+
+def test_pressed_beside_a_table_no_step_ends_in_the_inflation(by_table):
+    corridor = Corridor(DEFAULT)
+    for room in (ESCAPE_ROOM_M, 0.0):
+        assert escape_path(corridor, by_table, PRESSED, BESIDE, PRESSED_MASK, room) is None
+
+
+def test_hemmed_in_for_long_a_step_keeping_the_gap_is_taken(by_table):
+    from waiterbt.nodes.seek_guest import ESCAPE_GAP_M
+
+    floor = DEFAULT.radius_m + ESCAPE_GAP_M
+    path = escape_path(Corridor(DEFAULT), by_table, PRESSED, BESIDE, PRESSED_MASK, 0.0, floor)
+    assert path is not None
+    (x0, y0), (x1, y1) = path
+    assert x1 < x0 - 0.2 and y1 < y0  # west-south-west, past the table
+    assert by_table.leg_clearance((x0, y0), (x1, y1)) >= floor
+    assert not by_table.free.contains(shapely.Point(x1, y1))  # inside the inflation
+
+
+def test_the_gap_is_kept_when_the_clear_way_grazes_the_table(by_table):
+    # the same pressing guests, the robot 0.10 m further east: the 0.3 m step
+    # west-south-west would pass the table 0.328 m off (a 7.8 cm gap); only the 0.1 m
+    # shuffle that way keeps the 10 cm gap, and it is the step taken
+    here = (3.0, 4.0)
+    corridor = Corridor(DEFAULT)
+    loose = escape_path(corridor, by_table, PRESSED, here, PRESSED_MASK, 0.0, 0.30)
+    assert loose is not None and math.dist(*loose) == pytest.approx(0.3)
+    floor = DEFAULT.radius_m + 0.1
+    path = escape_path(corridor, by_table, PRESSED, here, PRESSED_MASK, 0.0, floor)
+    assert path is not None
+    assert math.dist(*path) <= 0.1 + 1e-9
+    assert by_table.leg_clearance(*path) >= floor
+
+
+def test_pressed_beside_a_table_for_long_the_robot_steps_out(monkeypatch):
+    # ballroom evening seed 139 (the at-rest guard with the escape room's wait): pressed by
+    # two guests beside table 2, the one clear way passing the table 11.5 cm off; without the
+    # gap rule (ESCAPE_GAP_M = inf: no step may end in the inflation) the robot dithered
+    # 60 s and the run was `held` at 304.1 s; with it, it steps out and goes on
+    import waiterbt
+    import waiterbt.nodes.seek_guest as seek_guest
+
+    root = Path(__file__).resolve().parents[2]
+
+    def evening(gap_m: float) -> dict:
+        monkeypatch.setattr(seek_guest, "ESCAPE_GAP_M", gap_m)
+        mission = waiterbt.load_mission(root / "missions" / "evening.yaml")
+        world = root / "missions" / "worlds" / "ballroom_random.yaml"
+        return waiterbt.run_mission(mission, seed=139, world=world, duration=320).as_dict()
+
+    gap_m = seek_guest.ESCAPE_GAP_M
+    before = evening(math.inf)
+    assert before["status"] == "held"
+    summary = evening(gap_m)
+    assert summary["status"] == "completed"
+    assert summary["collisions"] == 0 and not summary["spilled"]

@@ -257,6 +257,7 @@ def escape_path(
     here: Vec,
     spread: Sequence[bool] | None = None,
     room_m: float = 0.0,
+    floor_m: float = 0.0,
 ) -> list[Vec] | None:
     """Hemmed in (no path starts clear): a short step (up to 0.3 m) in the clearest of 16
     directions whose corridor is clear for more than ``CLEAR_START_M`` and whose end the map
@@ -272,7 +273,10 @@ def escape_path(
     than the clearance) steps only where the map keeps its centre as far from the furniture
     as it stands (:meth:`~waiterbt.nav.planner.PathPlanner.leaves_safely`): the IR's cones
     leave 28 degree gaps, and a step they judged clear took a robot standing 0.41 m from a
-    pillar's face past the pillar's corner (``docs/navigation.md``)."""
+    pillar's face past the pillar's corner (``docs/navigation.md``). ``floor_m`` (m, 0: off):
+    a step may also end inside the inflated obstacles where the map keeps the robot's centre
+    at least this far from the furniture all along it (a robot pressed by guests beside a
+    table, whose one clear way passes the table 12 cm off)."""
     judge_room = room_m > 0.0 and planner.is_free(here)
     for need, longest in ((CLEAR_START_M, 0.3), (SHUFFLE_CLEAR_M, SHUFFLE_M)):
         best, best_free = None, need
@@ -287,8 +291,10 @@ def escape_path(
                     ahead = (here[0] + on * math.cos(a), here[1] + on * math.sin(a))
                     if not planner.sees(here, ahead):
                         continue  # into the furniture: a pocket
-                if planner.sees(here, end) or (
-                    not planner.is_free(here) and planner.leaves_safely(here, end)
+                if (
+                    planner.sees(here, end)
+                    or (not planner.is_free(here) and planner.leaves_safely(here, end))
+                    or (floor_m > 0.0 and planner.leg_clearance(here, end) >= floor_m)
                 ):
                     best, best_free = (a, step), free
         if best is not None:

@@ -182,6 +182,11 @@ class PathPlanner:
         keep = min(self._body_distance(Point(a)), self.inflate_m) - LEAVE_SLACK_M
         return self._body_distance(leg) >= keep
 
+    def leg_clearance(self, a: Vec, b: Vec) -> float:
+        """The least distance (m) of the robot's centre on the straight leg ``a`` -> ``b`` to
+        the map's objects' bodies and the walls (the people left out)."""
+        return self._body_distance(LineString([a, b]))
+
     def _body_distance(self, geom: shapely.Geometry) -> float:
         """The least distance (m) of ``geom`` to the map's objects' bodies and the walls."""
         d = math.inf

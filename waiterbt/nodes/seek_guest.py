@@ -36,6 +36,9 @@ ESCAPE_ROOM_M = 0.35
 #: ... until the robot has been hemmed in this long (s): then a step into a pocket is taken
 #: rather than none (a pressed guest and a wall left one way out, and it was refused)
 ESCAPE_ROOM_WAIT_S = 10.0
+#: ... and then a step may end inside the planner's inflation where the map keeps this gap
+#: (m, rim to the furniture) all along it (:func:`~waiterbt.nav.people.escape_path`)
+ESCAPE_GAP_M = 0.1
 #: a guest nearer than this (m, rim to echo) is stepped back from before the approach, so
 #: the robot comes in towards them (an offer is made in front: docs/serving.md)
 BACK_OFF_GAP_M = 0.4
@@ -533,8 +536,10 @@ class SeekGuest(MotionLeaf):
 
         now = run.clock.now()
         hemmed = self.hemmed_since
-        room = ESCAPE_ROOM_M if hemmed is None or now - hemmed < ESCAPE_ROOM_WAIT_S else 0.0
-        step = escape_path(self._corridor(), planner, ranges, here, spread, room)
+        late = hemmed is not None and now - hemmed >= ESCAPE_ROOM_WAIT_S
+        room = 0.0 if late else ESCAPE_ROOM_M
+        floor = run.robot.radius_m + ESCAPE_GAP_M if late else 0.0
+        step = escape_path(self._corridor(), planner, ranges, here, spread, room, floor)
         if step is None:
             self.hemmed_since = now if hemmed is None else hemmed
         else:
