@@ -261,22 +261,22 @@ def to_map(run: object, odom: Sequence[float]) -> tuple[float, float]:
     """``odom`` (odometry frame) in the map frame through the run's correction: what every
     node that plans on the map or places an echo on it converts the belief with, so that
     ``navigate``, ``seek_guest`` and ``guest_ahead`` share one estimate of where the robot
-    is. Without a correction yet (no map), the start offset alone."""
-    loc = localiser(run)
-    if loc is not None:
-        return loc.to_map(odom)
-    nav_map = run.nav_map  # type: ignore[attr-defined]
-    return (float(odom[0]) + nav_map.start[0], float(odom[1]) + nav_map.start[1])
+    is. Only for a run with a map (the nodes that call it require one)."""
+    return _required(run).to_map(odom)
 
 
 def to_odometry(run: object, p: Sequence[float]) -> tuple[float, float]:
     """``p`` (map frame) in the odometry frame through the run's correction (the inverse of
     :func:`to_map`): a path planned on the map is followed in the odometry frame."""
+    return _required(run).to_odometry(p)
+
+
+def _required(run: object) -> MapLocaliser:
+    """The run's localiser; a run without a map has none (a caller's mistake, not a state)."""
     loc = localiser(run)
-    if loc is not None:
-        return loc.to_odometry(p)
-    nav_map = run.nav_map  # type: ignore[attr-defined]
-    return (float(p[0]) - nav_map.start[0], float(p[1]) - nav_map.start[1])
+    if loc is None:
+        raise RuntimeError("no map: the run's belief has no map frame to convert to")
+    return loc
 
 
 def localise(run: object) -> tuple[float, float]:
