@@ -124,3 +124,60 @@ def test_sweep_stops_a_disc_at_contact_and_sees_black_objects():
     # a glancing pass by the box's corner: the corner's rounded reach counts
     travel = sweep_disc((0.0, 0.7), (3.0, 0.7), 0.25, scene, *NO_GUESTS)
     assert travel is not None and 1.6 < travel < 1.9
+
+
+def _scattered_room(rng) -> World:
+    """Walls, boxes and tables scattered round the origin (a few black)."""
+    objects = []
+    for _ in range(6):
+        a = tuple(rng.uniform(-3, 3, 2).tolist())
+        b = tuple((np.asarray(a) + rng.uniform(-2, 2, 2)).tolist())
+        objects.append(Wall(a, b, black=bool(rng.random() < 0.2)))
+    for _ in range(3):
+        c = tuple(rng.uniform(-2.5, 2.5, 2).tolist())
+        objects.append(Box(c, tuple(rng.uniform(0.2, 1.0, 2).tolist())))
+        c = tuple(rng.uniform(-2.5, 2.5, 2).tolist())
+        objects.append(Table(c, float(rng.uniform(0.2, 0.6))))
+    return World(objects=tuple(objects))
+
+
+@pytest.mark.parametrize("path", ["python", "numba"])
+@pytest.mark.parametrize("seed", range(3))
+def test_many_points_at_once_are_the_one_point_casts_in_turn(monkeypatch, path, seed):
+    # true_ranges_many (the localiser's five casts as one) against true_ranges on each point
+    # in turn on a fresh copy: == on every float, the same cull after; a walk whose batches
+    # often cross the cull's slack part way (the points after the crossing use the new cull)
+    import waiterbt.kernel as kernel
+
+    if path == "numba":
+        compiled = pytest.importorskip("waiterbt.kernel.compiled", reason="numba not installed")
+        monkeypatch.setattr(kernel, "KERNEL", compiled)
+    else:
+        monkeypatch.setattr(kernel, "KERNEL", None)
+    monkeypatch.setattr(kernel, "pending", False)
+    rng = np.random.default_rng(seed)
+    scene = build_scene(_scattered_room(rng))
+    batched, one_by_one = (IRArray(QUIET, DEFAULT.radius_m, scene) for _ in range(2))
+    x = y = 0.0
+    late_culls = seen = 0
+    for _ in range(600):
+        x = float(np.clip(x + rng.normal(0, 0.08), -3, 3))
+        y = float(np.clip(y + rng.normal(0, 0.08), -3, 3))
+        h = float(rng.choice([0.01, 0.1, 0.3]))
+        points = [(x, y), (x + h, y), (x - h, y), (x, y + h), (x, y - h)]
+        points = points[: int(rng.integers(1, 6))]
+        culls = []
+        want = []
+        for p in points:
+            before = one_by_one._cull_at
+            want.append(one_by_one.true_ranges(*p, *NO_GUESTS))
+            culls.append(one_by_one._cull_at is not before)
+        got = batched.true_ranges_many(points)
+        assert got.shape == (len(points), 8)
+        assert np.array_equal(got, np.array(want)), (x, y, h)
+        assert np.signbit(got).tolist() == np.signbit(np.array(want)).tolist()
+        assert batched._cull_at == one_by_one._cull_at
+        late_culls += any(culls[1:])
+        seen += int(np.isfinite(got).any())
+    assert late_culls > 50  # the crossing part way through is exercised
+    assert seen > 250  # many batches see something: not a comparison of infs

@@ -64,10 +64,10 @@ def load() -> ModuleType | None:
     return compiled
 
 
-def frame() -> None:
-    """One more IR frame: ``auto`` loads the kernel at the :data:`AUTO_AFTER`-th."""
+def frame(n: int = 1) -> None:
+    """``n`` more IR frames: ``auto`` loads the kernel at the :data:`AUTO_AFTER`-th."""
     global _frames
-    _frames += 1
+    _frames += n
     if _frames >= AUTO_AFTER:
         load()
 

@@ -78,6 +78,18 @@ def ir_frame(x, y, rays, seg, ep, discs, guest_c, guest_rr, sensors):  # pragma:
 
 
 @_jit
+def ir_frames(xs, ys, rays, seg, ep, discs, sensors):  # pragma: no cover
+    """:func:`ir_frame` with no guest at each point (xs[i], ys[i]), after their cull: one
+    (P, sensors) array, row i what ``ir_frame`` gives at point i."""
+    out = np.empty((xs.shape[0], sensors))
+    guest_c = np.zeros((0, 2))
+    guest_rr = np.zeros((0, 2))
+    for i in range(xs.shape[0]):
+        out[i] = ir_frame(xs[i], ys[i], rays, seg, ep, discs, guest_c, guest_rr, sensors)
+    return out
+
+
+@_jit
 def base_step(m, x, u_term):  # pragma: no cover
     """OmniBase.advance: ``out = m x + u_term`` summed over m's columns left to right, and
     the largest and the last squared rise of rows 4..."""

@@ -150,9 +150,11 @@ class MapLocaliser:
         offset, one row each) and the sensors' indices; smooth, in range, not grazing."""
         x, y = here
         h = STEP_M
-        p0 = self.predicted(x, y)
-        px = (self.predicted(x + h, y), self.predicted(x - h, y))
-        py = (self.predicted(x, y + h), self.predicted(x, y - h))
+        # the five casts as one, in the order (and so with the culls) of five predicted()s
+        p0, px0, px1, py0, py1 = self.ir.true_ranges_many(
+            ((x, y), (x + h, y), (x - h, y), (x, y + h), (x, y - h))
+        )
+        px, py = (px0, px1), (py0, py1)
         r = np.asarray(ranges, dtype=float)
         with np.errstate(invalid="ignore"):
             gx = (px[0] - px[1]) / (2 * h)

@@ -205,6 +205,72 @@ class IRArray:
         # + 0.0: a range of exactly zero is +0.0 whichever zero the minimum kept
         return _MIN(best.reshape(self.sensors, self.rays), axis=1) + 0.0
 
+    def true_ranges_many(self, points) -> np.ndarray:
+        """:meth:`true_ranges` of each of ``points`` ((x, y) pairs, m) with no guest, as one
+        (P, sensors) array: the same floats as calling it on each point in turn, the static
+        shapes culled where those calls would cull them (a point beyond ``slack_m`` of the
+        last cull re-culls there, and the points after it use that cull), the same
+        products and sums per element; the points between two culls go through one set
+        of NumPy calls (or one kernel call)."""
+        n = len(points)
+        out = np.empty((n, self.sensors))
+        kernel = _kernel.KERNEL
+        if kernel is None and _kernel.pending:
+            _kernel.frame(n)
+            kernel = _kernel.KERNEL
+        slack = self.slack_m
+        start = 0
+        while start < n:
+            x, y = points[start]
+            at = self._cull_at
+            if at is None or abs(x - at[0]) + abs(y - at[1]) > slack:
+                self._cull(x, y)
+                at = (x, y)
+            end = start + 1
+            while end < n and not (
+                abs(points[end][0] - at[0]) + abs(points[end][1] - at[1]) > slack
+            ):
+                end += 1
+            xs = np.array([p[0] for p in points[start:end]], dtype=float)
+            ys = np.array([p[1] for p in points[start:end]], dtype=float)
+            if kernel is not None:
+                out[start:end] = kernel.ir_frames(
+                    xs, ys, self._rays, self._seg, self._ep, self._discs, self.sensors
+                )
+            else:
+                out[start:end] = self._static_frames(xs, ys)
+            start = end
+        return out
+
+    def _static_frames(self, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
+        """The fallback of :meth:`true_ranges` with no guest at the points (xs, ys), after
+        their cull: (P, sensors), each element the same operations as one call's."""
+        n = len(xs)
+        x, y = xs[:, None, None], ys[:, None, None]  # (P, 1, 1)
+        best = None
+        if self._nseg:
+            inv = self._inv
+            t = self._tt - (self._ep0 * x + self._ep1 * y) * inv  # (P, R, S)
+            u = self._tu - (self._dp0 * x + self._dp1 * y) * inv
+            hit = (t >= 0) & (u >= 0) & (u <= 1)
+            best = _MIN(t, axis=2, where=hit, initial=np.inf)  # (P, R)
+        r2 = self._near_r2
+        if len(r2):
+            dz0, dz1 = x - self._near_x, y - self._near_y  # (P, 1, C)
+            bq = (self._d0 * dz0 + self._d1 * dz1) + self._off_d_col
+            q = (
+                2.0 * (self._o0 * dz0 + self._o1 * dz1)
+                + ((dz0 * dz0 + dz1 * dz1) - r2)
+                + self._off_off_col
+            )
+            disc = bq * bq - q
+            t = -bq - np.sqrt(np.maximum(disc, 0.0))
+            circles = _MIN(t, axis=2, where=(disc >= 0) & (t >= 0), initial=np.inf)
+            best = circles if best is None else np.minimum(best, circles)
+        if best is None:
+            return np.full((n, self.sensors), np.inf)
+        return _MIN(best.reshape(n, self.sensors, self.rays), axis=2) + 0.0
+
     def measure(self, true_m, noise, lost) -> tuple:
         """Readings as the sensor reports them: true range + ``noise`` (m); beyond the
         maximum range +inf, below the minimum -inf; NaN where ``lost``.
