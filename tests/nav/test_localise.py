@@ -211,3 +211,98 @@ def test_a_drive_nobody_watched_is_not_carried_by_the_learned_scale(tmp_path):
         loc.update(200.0 + 0.05 * k, (6.0 + 0.01 * k - 0.6, 0.0), frame)
     belief = loc.to_map((6.02 - 0.6, 0.0))
     assert math.dist(belief, (6.02, 0.6)) < 0.03  # carried by A it was 0.28 m off
+
+
+def _rows_in_numpy(casts, ranges, h, top):
+    """MapLocaliser.rows's gating as it was written over NumPy arrays (main 57acff3)."""
+    from waiterbt.nav.localise import MAX_SLOPE, SMOOTH_SLOPE
+
+    p0, px0, px1, py0, py1 = (np.asarray(c, dtype=float) for c in casts)
+    r = np.asarray(ranges, dtype=float)
+    with np.errstate(invalid="ignore"):
+        gx = (px0 - px1) / (2 * h)
+        gy = (py0 - py1) / (2 * h)
+        smooth = (np.abs((px0 - p0) - (p0 - px1)) / h <= SMOOTH_SLOPE) & (
+            np.abs((py0 - p0) - (p0 - py1)) / h <= SMOOTH_SLOPE
+        )
+        finite = (
+            np.isfinite(r)
+            & np.isfinite(p0)
+            & np.isfinite(gx)
+            & np.isfinite(gy)
+            & (p0 <= top)
+            & (r <= top)
+        )
+    ok = finite & smooth & (np.hypot(gx, gy) <= MAX_SLOPE)
+    idx = np.flatnonzero(ok)
+    return r[idx] - p0[idx], np.column_stack([gx[idx], gy[idx]]), idx
+
+
+def _same(a, b) -> bool:
+    a, b = np.asarray(a), np.asarray(b)
+    return a.shape == b.shape and a.dtype == b.dtype and a.tobytes() == b.tobytes()
+
+
+def test_the_gating_in_plain_floats_is_numpy_s_bit_for_bit():
+    # the plain-float gating (waiterbt/nav/localise.py _gated) against the NumPy arrays it
+    # replaced, on random casts and readings with infs, NaNs, out-of-range values, edges and
+    # slopes within a few ulps of MAX_SLOPE (where NumPy's hypot decides)
+    from waiterbt.nav.localise import MAX_SLOPE, STEP_M, _gated
+
+    rng = np.random.default_rng(7)
+    h, top = STEP_M, ROBOT.ir.max_range_m
+    near_edge = kept = 0
+    for _ in range(4000):
+        p0 = rng.uniform(0.0, 1.2 * top, 8)
+        angle = rng.uniform(0, 2 * np.pi, 8)
+        slope = np.where(rng.random(8) < 0.5, MAX_SLOPE, rng.uniform(0, 4, 8))
+        slope = slope * (1.0 + rng.integers(-4, 5, 8) * 2.0**-52)
+        bend = rng.choice([0.0, 0.0, 1e-4, 5e-3], 8)
+        px0 = p0 + slope * np.cos(angle) * h + bend
+        px1 = p0 - slope * np.cos(angle) * h + bend
+        py0 = p0 + slope * np.sin(angle) * h
+        py1 = p0 - slope * np.sin(angle) * h
+        casts = np.array([p0, px0, px1, py0, py1])
+        special = rng.random(casts.shape) < 0.03
+        casts[special] = rng.choice([np.inf, -np.inf, np.nan], special.sum())
+        r = p0 + rng.normal(0.0, 0.02, 8)
+        odd = rng.random(8) < 0.1
+        r[odd] = rng.choice([np.inf, -np.inf, np.nan, 2.0 * top], odd.sum())
+        want = _rows_in_numpy(casts, r, h, top)
+        got = _gated(casts.tolist(), r.tolist(), h, top)
+        assert all(_same(a, b) for a, b in zip(got, want))
+        gx = (casts[1] - casts[2]) / (2 * h)
+        gy = (casts[3] - casts[4]) / (2 * h)
+        with np.errstate(invalid="ignore", over="ignore"):
+            near_edge += int((np.abs(gx * gx + gy * gy - MAX_SLOPE**2) < 1e-11).sum())
+        kept += len(want[2])
+    assert near_edge > 1000 and kept > 5000  # the hypot's band and the kept rows are met
+
+
+def test_rows_are_the_numpy_gating_of_five_casts_in_turn(tmp_path):
+    # rows (one batched cast, the plain-float gating) against five predicted() calls on a
+    # copy and the NumPy gating, along a walk through a furnished room: bit for bit
+    import copy
+
+    from waiterbt.nav.localise import STEP_M
+
+    world = "room: {width: 4, height: 3}\nrobot: {start: [0.6, 0.6]}\n" + (
+        "objects:\n  - box: {name: crate, at: [2.3, 1.5], size: [0.4, 0.4]}\n"
+        "  - table: {name: t1, at: [1.2, 2.2], radius: 0.4}\n"
+    )
+    loc = _localiser(tmp_path, world)
+    ref, truth = copy.deepcopy(loc), copy.deepcopy(loc)
+    rng = np.random.default_rng(3)
+    x, y, h = 0.6, 0.6, STEP_M
+    used = 0
+    for _ in range(500):
+        x = float(np.clip(x + rng.normal(0, 0.05), 0.4, 3.6))
+        y = float(np.clip(y + rng.normal(0, 0.05), 0.4, 2.6))
+        readings = truth.predicted(x, y) + rng.normal(0.0, 0.01, 8)
+        points = ((x, y), (x + h, y), (x - h, y), (x, y + h), (x, y - h))
+        casts = [ref.predicted(*p) for p in points]
+        want = _rows_in_numpy(casts, readings, h, ref.max_range_m)
+        got = loc.rows((x, y), readings)
+        assert all(_same(a, b) for a, b in zip(got, want)), (x, y)
+        used += len(got[2])
+    assert used > 1000

@@ -151,28 +151,8 @@ class MapLocaliser:
         x, y = here
         h = STEP_M
         # the five casts as one, in the order (and so with the culls) of five predicted()s
-        p0, px0, px1, py0, py1 = self.ir.true_ranges_many(
-            ((x, y), (x + h, y), (x - h, y), (x, y + h), (x, y - h))
-        )
-        px, py = (px0, px1), (py0, py1)
-        r = np.asarray(ranges, dtype=float)
-        with np.errstate(invalid="ignore"):
-            gx = (px[0] - px[1]) / (2 * h)
-            gy = (py[0] - py[1]) / (2 * h)
-            smooth = (np.abs((px[0] - p0) - (p0 - px[1])) / h <= SMOOTH_SLOPE) & (
-                np.abs((py[0] - p0) - (p0 - py[1])) / h <= SMOOTH_SLOPE
-            )
-            finite = (
-                np.isfinite(r)
-                & np.isfinite(p0)
-                & np.isfinite(gx)
-                & np.isfinite(gy)
-                & (p0 <= self.max_range_m)
-                & (r <= self.max_range_m)
-            )
-        ok = finite & smooth & (np.hypot(gx, gy) <= MAX_SLOPE)
-        idx = np.flatnonzero(ok)
-        return r[idx] - p0[idx], np.column_stack([gx[idx], gy[idx]]), idx
+        casts = self.ir.true_ranges_many(((x, y), (x + h, y), (x - h, y), (x, y + h), (x, y - h)))
+        return _gated(casts.tolist(), _floats(ranges), h, self.max_range_m)
 
     def update(self, t: float, pose: tuple[float, float], ranges: Sequence[float]) -> None:
         """One observation at mission time ``t``: the odometry ``pose`` and the IR
@@ -244,6 +224,55 @@ class MapLocaliser:
         self.state = self.state + k @ z
         self.cov = (np.eye(6) - k @ h) @ self.cov
         self.cov = (self.cov + self.cov.T) / 2.0
+
+
+# the squared slope's bounds outside which ``hypot(gx, gy) <= MAX_SLOPE`` is decided by
+# ``gx * gx + gy * gy`` alone (each within a few ulps, hypot within one): between them
+# NumPy's hypot decides, as it did over the arrays
+_SLOPE2_LOW = MAX_SLOPE * MAX_SLOPE * (1.0 - 1e-12)
+_SLOPE2_HIGH = MAX_SLOPE * MAX_SLOPE * (1.0 + 1e-12)
+
+
+def _floats(values: Sequence[float] | np.ndarray) -> list[float]:
+    if isinstance(values, np.ndarray):
+        return values.astype(float, copy=False).tolist()
+    return [float(v) for v in values]
+
+
+def _gated(
+    casts: list[list[float]], r: list[float], h: float, top: float
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:meth:`MapLocaliser.rows` from the five casts (here, x + h, x - h, y + h, y - h) and
+    the readings, in plain floats: per sensor the same operations NumPy did elementwise on
+    the eight (8 sensors: a dozen NumPy calls on arrays of 8 cost more than the loop)."""
+    p0s, pxa, pxb, pya, pyb = casts
+    two_h = 2 * h
+    isfinite = math.isfinite
+    z: list[float] = []
+    g: list[list[float]] = []
+    idx: list[int] = []
+    for i, (p0, ri) in enumerate(zip(p0s, r)):
+        if not (isfinite(ri) and isfinite(p0) and p0 <= top and ri <= top):
+            continue
+        ax, bx, ay, by = pxa[i], pxb[i], pya[i], pyb[i]
+        gx = (ax - bx) / two_h
+        gy = (ay - by) / two_h
+        if not (isfinite(gx) and isfinite(gy)):
+            continue
+        if not (
+            abs((ax - p0) - (p0 - bx)) / h <= SMOOTH_SLOPE
+            and abs((ay - p0) - (p0 - by)) / h <= SMOOTH_SLOPE
+        ):
+            continue
+        s2 = gx * gx + gy * gy
+        if s2 > _SLOPE2_HIGH or (s2 >= _SLOPE2_LOW and not np.hypot(gx, gy) <= MAX_SLOPE):
+            continue
+        z.append(ri - p0)
+        g.append([gx, gy])
+        idx.append(i)
+    if not idx:
+        return np.zeros(0), np.zeros((0, 2)), np.zeros(0, dtype=np.intp)
+    return np.array(z), np.array(g), np.array(idx, dtype=np.intp)
 
 
 def localiser(run: object) -> MapLocaliser | None:
