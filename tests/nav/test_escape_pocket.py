@@ -81,28 +81,36 @@ def test_a_way_out_away_from_the_bar_is_still_taken(planner):
     assert y1 < y0 - 0.05  # south, away from the bar
 
 
+def _ballroom_evening(monkeypatch, constant: str, value: float, seed: int, duration: float):
+    """The evening mission on ``ballroom_random.yaml`` with ``seek_guest``'s ``constant`` set
+    to ``value``: its summary."""
+    import waiterbt
+    import waiterbt.nodes.seek_guest as seek_guest
+
+    monkeypatch.setattr(seek_guest, constant, value)
+    root = Path(__file__).resolve().parents[2]
+    mission = waiterbt.load_mission(root / "missions" / "evening.yaml")
+    world = root / "missions" / "worlds" / "ballroom_random.yaml"
+    return waiterbt.run_mission(mission, seed=seed, world=world, duration=duration).as_dict()
+
+
+def _held_without_and_completed_with(monkeypatch, constant: str, off: float, seed: int, t: float):
+    import waiterbt.nodes.seek_guest as seek_guest
+
+    value = getattr(seek_guest, constant)
+    before = _ballroom_evening(monkeypatch, constant, off, seed, t)
+    assert before["status"] == "held"
+    summary = _ballroom_evening(monkeypatch, constant, value, seed, t)
+    assert summary["status"] == "completed"
+    assert summary["collisions"] == 0 and not summary["spilled"]
+
+
 def test_hemmed_in_for_long_the_room_gives_way(monkeypatch):
     # ballroom evening seed 13 (the eleventh round's tree): two guests pressed against the
     # robot's south side, the room's wall 0.3 m to the north, one way clear in the IR
     # (west-south-west) that the escape room refuses: without the wait the robot stood 60 s
     # and the run was `held` at 400.9 s; with it, it steps that way after 10 s and goes on
-    import waiterbt
-    import waiterbt.nodes.seek_guest as seek_guest
-
-    root = Path(__file__).resolve().parents[2]
-
-    def evening(wait_s: float) -> dict:
-        monkeypatch.setattr(seek_guest, "ESCAPE_ROOM_WAIT_S", wait_s)
-        mission = waiterbt.load_mission(root / "missions" / "evening.yaml")
-        world = root / "missions" / "worlds" / "ballroom_random.yaml"
-        return waiterbt.run_mission(mission, seed=13, world=world, duration=420).as_dict()
-
-    wait_s = seek_guest.ESCAPE_ROOM_WAIT_S
-    before = evening(math.inf)
-    assert before["status"] == "held"
-    summary = evening(wait_s)
-    assert summary["status"] == "completed"
-    assert summary["collisions"] == 0 and not summary["spilled"]
+    _held_without_and_completed_with(monkeypatch, "ESCAPE_ROOM_WAIT_S", math.inf, 13, 420)
 
 
 TABLE_ROOM = """\
@@ -166,20 +174,4 @@ def test_pressed_beside_a_table_for_long_the_robot_steps_out(monkeypatch):
     # two guests beside table 2, the one clear way passing the table 11.5 cm off; without the
     # gap rule (ESCAPE_GAP_M = inf: no step may end in the inflation) the robot dithered
     # 60 s and the run was `held` at 304.1 s; with it, it steps out and goes on
-    import waiterbt
-    import waiterbt.nodes.seek_guest as seek_guest
-
-    root = Path(__file__).resolve().parents[2]
-
-    def evening(gap_m: float) -> dict:
-        monkeypatch.setattr(seek_guest, "ESCAPE_GAP_M", gap_m)
-        mission = waiterbt.load_mission(root / "missions" / "evening.yaml")
-        world = root / "missions" / "worlds" / "ballroom_random.yaml"
-        return waiterbt.run_mission(mission, seed=139, world=world, duration=320).as_dict()
-
-    gap_m = seek_guest.ESCAPE_GAP_M
-    before = evening(math.inf)
-    assert before["status"] == "held"
-    summary = evening(gap_m)
-    assert summary["status"] == "completed"
-    assert summary["collisions"] == 0 and not summary["spilled"]
+    _held_without_and_completed_with(monkeypatch, "ESCAPE_GAP_M", math.inf, 139, 320)
