@@ -212,3 +212,23 @@ def run(tmp_path):
         return Ran(r, result, trace)
 
     return _run
+
+
+def scattered_room(rng):
+    """Walls, boxes and tables scattered round the origin (a few black): a random room of
+    the kernel's and the ray casting's tests."""
+    import numpy as np
+
+    from waiterbt.world.model import Box, Table, Wall, World
+
+    objects = []
+    for _ in range(6):
+        a = tuple(rng.uniform(-3, 3, 2).tolist())
+        b = tuple((np.asarray(a) + rng.uniform(-2, 2, 2)).tolist())
+        objects.append(Wall(a, b, black=bool(rng.random() < 0.2)))
+    for _ in range(3):
+        c = tuple(rng.uniform(-2.5, 2.5, 2).tolist())
+        objects.append(Box(c, tuple(rng.uniform(0.2, 1.0, 2).tolist())))
+        c = tuple(rng.uniform(-2.5, 2.5, 2).tolist())
+        objects.append(Table(c, float(rng.uniform(0.2, 0.6))))
+    return World(objects=tuple(objects))

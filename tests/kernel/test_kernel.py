@@ -16,11 +16,11 @@ import pytest
 
 import waiterbt
 import waiterbt.kernel as kernel
+from tests.conftest import scattered_room
 from waiterbt.motion.slosh import Glass, simulate_slosh
 from waiterbt.robot.profile import DEFAULT, IRConfig
 from waiterbt.sim.base import OmniBase
 from waiterbt.world.geometry import build_scene
-from waiterbt.world.model import Box, Table, Wall, World
 from waiterbt.world.raycast import IRArray
 
 pytest.importorskip("numba", reason="numba (the 'fast' extra) is not installed: no kernel")
@@ -56,25 +56,10 @@ def test_the_kernel_fuses_no_multiply_add():
     assert peak2 == rise2.max() and last2 == rise2[-1]
 
 
-def _room(rng) -> World:
-    """Walls, boxes and tables scattered round the origin (a few black)."""
-    objects = []
-    for _ in range(6):
-        a = tuple(rng.uniform(-3, 3, 2).tolist())
-        b = tuple((np.asarray(a) + rng.uniform(-2, 2, 2)).tolist())
-        objects.append(Wall(a, b, black=bool(rng.random() < 0.2)))
-    for _ in range(3):
-        c = tuple(rng.uniform(-2.5, 2.5, 2).tolist())
-        objects.append(Box(c, tuple(rng.uniform(0.2, 1.0, 2).tolist())))
-        c = tuple(rng.uniform(-2.5, 2.5, 2).tolist())
-        objects.append(Table(c, float(rng.uniform(0.2, 0.6))))
-    return World(objects=tuple(objects))
-
-
 @pytest.mark.parametrize("seed", range(4))
 def test_ir_frames_are_bytewise_the_fallback_s_on_random_rooms(monkeypatch, seed):
     rng = np.random.default_rng(seed)
-    scene = build_scene(_room(rng))
+    scene = build_scene(scattered_room(rng))
     ir = IRConfig(noise_sigma_m=0.0, dropout_prob=0.0)
     radius = DEFAULT.radius_m
     fast_array, slow_array = IRArray(ir, radius, scene), IRArray(ir, radius, scene)

@@ -3,6 +3,7 @@ import math
 import numpy as np
 import pytest
 
+from tests.conftest import scattered_room
 from waiterbt.robot.profile import DEFAULT, IRConfig
 from waiterbt.world.geometry import build_scene
 from waiterbt.world.model import Box, Table, Wall, World
@@ -126,21 +127,6 @@ def test_sweep_stops_a_disc_at_contact_and_sees_black_objects():
     assert travel is not None and 1.6 < travel < 1.9
 
 
-def _scattered_room(rng) -> World:
-    """Walls, boxes and tables scattered round the origin (a few black)."""
-    objects = []
-    for _ in range(6):
-        a = tuple(rng.uniform(-3, 3, 2).tolist())
-        b = tuple((np.asarray(a) + rng.uniform(-2, 2, 2)).tolist())
-        objects.append(Wall(a, b, black=bool(rng.random() < 0.2)))
-    for _ in range(3):
-        c = tuple(rng.uniform(-2.5, 2.5, 2).tolist())
-        objects.append(Box(c, tuple(rng.uniform(0.2, 1.0, 2).tolist())))
-        c = tuple(rng.uniform(-2.5, 2.5, 2).tolist())
-        objects.append(Table(c, float(rng.uniform(0.2, 0.6))))
-    return World(objects=tuple(objects))
-
-
 @pytest.mark.parametrize("path", ["python", "numba"])
 @pytest.mark.parametrize("seed", range(3))
 def test_many_points_at_once_are_the_one_point_casts_in_turn(monkeypatch, path, seed):
@@ -156,7 +142,7 @@ def test_many_points_at_once_are_the_one_point_casts_in_turn(monkeypatch, path, 
         monkeypatch.setattr(kernel, "KERNEL", None)
     monkeypatch.setattr(kernel, "pending", False)
     rng = np.random.default_rng(seed)
-    scene = build_scene(_scattered_room(rng))
+    scene = build_scene(scattered_room(rng))
     batched, one_by_one = (IRArray(QUIET, DEFAULT.radius_m, scene) for _ in range(2))
     x = y = 0.0
     late_culls = seen = 0
