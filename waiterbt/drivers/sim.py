@@ -71,27 +71,6 @@ _BLOCK = 512  # random numbers are drawn this many IR frames at a time
 _BACK_OFF_M = 1e-6  # a stopped robot rests this far short of the contact
 
 
-def guests_clear(
-    p: tuple[float, float], pos: Sequence[Sequence[float]], radius: Sequence[float]
-) -> float:
-    """The least gap (m) from ``p`` to a guest's rim (``pos`` and ``radius``: one or more
-    guests): NumPy's ``(np.sqrt(np.einsum("gj,gj->g", rel, rel)) - radius).min()`` with
-    ``rel = pos - p``, in plain floats -- the same products, sums and roots, so the same
-    bits, NaN if a gap is NaN -- for the dozen guests of an evening a few NumPy calls
-    cost more than the arithmetic (``docs/benchmarks.md``, "Issue 27, twelfth round, a
-    second cut")."""
-    x, y = p
-    clear = math.inf
-    for (gx, gy), r in zip(pos, radius):
-        dx, dy = gx - x, gy - y
-        c = math.sqrt(dx * dx + dy * dy) - r
-        if c < clear:
-            clear = c
-        elif c != c:
-            return c  # NaN: NumPy's min propagates it
-    return clear
-
-
 class SimDriver(SimulatedDriver):
     """A simulated robot in a simulated world (see the module docstring)."""
 
@@ -141,8 +120,6 @@ class SimDriver(SimulatedDriver):
         self._frame_s = self.ir.sensors / robot.ir.rate_hz
         self._frame = -1
         self._guests_clear = (0.0, 0.0, 0.0, -math.inf)  # (x, y, t, clearance) last measured
-        self._radius_of: np.ndarray | None = None  # :meth:`_radii`: the array converted
-        self._radius_list: list[float] = []
         self._ranges: tuple[float, ...] = ()
         slip = robot.sim.odometry_slip
         self._slip = slip
@@ -334,15 +311,10 @@ class SimDriver(SimulatedDriver):
         moved = math.hypot(p[0] - x0, p[1] - y0) + crowd.max_speed * (self.t - t0 + crowd.lod_s)
         if clear0 - moved > reach_m:
             return False
-        clear = guests_clear(p, crowd.pos.tolist(), self._radii(crowd.radius))
+        rel = crowd.pos - p
+        clear = float((np.sqrt(np.einsum("gj,gj->g", rel, rel)) - crowd.radius).min())
         self._guests_clear = (p[0], p[1], self.t, clear)
         return clear <= reach_m
-
-    def _radii(self, radius: np.ndarray) -> list[float]:
-        """The guests' radii as floats, converted once per array."""
-        if self._radius_of is not radius:
-            self._radius_of, self._radius_list = radius, radius.tolist()
-        return self._radius_list
 
     def _odometry(self, p0: tuple[float, float], p1: tuple[float, float], dt_s: float) -> None:
         """Dead reckoning from the wheels: each wheel's turn is off by its scale error
