@@ -38,11 +38,16 @@ PEOPLE = (0.30, 0.49, 0.49, 0.10, 0.19, 0.20, 0.19, 0.15)
 MASK = (True, False, False, True, True, True, True, True)
 
 
+def _planner(tmp_path, name: str, text: str) -> PathPlanner:
+    """seek_guest's planner (its roaming clearance) of the room ``text``."""
+    path = tmp_path / f"{name}.yaml"
+    path.write_text(text)
+    return PathPlanner(load_checked(path, parse_world), INFLATE_M)
+
+
 @pytest.fixture
 def planner(tmp_path):
-    path = tmp_path / "bar.yaml"
-    path.write_text(ROOM)
-    return PathPlanner(load_checked(path, parse_world), INFLATE_M)
+    return _planner(tmp_path, "bar", ROOM)
 
 
 def test_without_the_keep_off_the_step_goes_towards_the_bar(planner):
@@ -131,9 +136,7 @@ PRESSED_MASK = (True, False, True, False, True, False, False, False)
 
 @pytest.fixture
 def by_table(tmp_path):
-    path = tmp_path / "table.yaml"
-    path.write_text(TABLE_ROOM)
-    return PathPlanner(load_checked(path, parse_world), INFLATE_M)
+    return _planner(tmp_path, "table", TABLE_ROOM)
 
 
 def test_pressed_beside_a_table_no_step_ends_in_the_inflation(by_table):
