@@ -528,6 +528,12 @@ class PathFollower:
                 hi = mid
         return best
 
+    def shift(self, dx: float, dy: float) -> None:
+        """Move the path by (dx, dy) (m) under the robot, as the map correction moves
+        (``docs/navigation.md#localisation-against-the-map``): a translation keeps every
+        leg's length and turn the speeds were planned for."""
+        self.path = [(x + dx, y + dy) for x, y in self.path]
+
     @property
     def peak_turn_slosh(self) -> float:
         return max(t.slosh_ratio for t in self.turns)

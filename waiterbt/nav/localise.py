@@ -276,8 +276,9 @@ def _gated(
 
 
 def localiser(run: object) -> MapLocaliser | None:
-    """The run's :class:`MapLocaliser` (made on first use), or None when the run has no map
-    or no observation yet. One per run, shared by every ``navigate`` of the mission."""
+    """The run's :class:`MapLocaliser` (made on first use), or None when the run has no map.
+    One per run, shared by every node of the mission that plans on the map (``navigate``,
+    ``seek_guest``, ``guest_ahead``)."""
     loc = getattr(run, "_map_localiser", None)
     if loc is None:
         nav_map = getattr(run, "nav_map", None)

@@ -277,7 +277,8 @@ def escape_path(
     a step may also end inside the inflated obstacles where the map keeps the robot's centre
     at least this far from the furniture all along it (a robot pressed by guests beside a
     table, whose one clear way passes the table 12 cm off)."""
-    judge_room = room_m > 0.0 and planner.is_free(here)
+    free_here = planner.is_free(here)
+    judge_room = room_m > 0.0 and free_here
     for need, longest in ((CLEAR_START_M, 0.3), (SHUFFLE_CLEAR_M, SHUFFLE_M)):
         best, best_free = None, need
         for k in range(16):
@@ -293,7 +294,7 @@ def escape_path(
                         continue  # into the furniture: a pocket
                 if (
                     planner.sees(here, end)
-                    or (not planner.is_free(here) and planner.leaves_safely(here, end))
+                    or (not free_here and planner.leaves_safely(here, end))
                     or (floor_m > 0.0 and planner.leg_clearance(here, end) >= floor_m)
                 ):
                     best, best_free = (a, step), free

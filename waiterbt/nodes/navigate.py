@@ -596,9 +596,7 @@ class Navigate(MotionLeaf):
                 self.offered_at = now  # and again every HELD_REPLAN_S while the hold lasts
                 self._offer_way_round()
             if now - self.held_since >= self.blocked_timeout_s - 1e-9:
-                run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
-                self.feedback_message = "blocked"
-                return Status.FAILURE
+                return self._blocked("blocked")
         else:
             self.held_since = None
         self._localise()
@@ -653,9 +651,7 @@ class Navigate(MotionLeaf):
         cap = self._capped(self._speed_cap())
         relapsed = self.relapsed_since
         if relapsed is not None and now - relapsed >= self.blocked_timeout_s - 1e-9:
-            run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
-            self.feedback_message = "blocked: something on the path"
-            return Status.FAILURE
+            return self._blocked("blocked: something on the path")
         if cap == 0.0 and not run.moving():
             # stopped short of something on the path: wait, then plan a way round it
             if self.capped_since is None:
@@ -663,9 +659,7 @@ class Navigate(MotionLeaf):
                 run.emit(f"navigate: stopped short of something on the way to {self._label()}")
             waited = now - self.capped_since
             if waited >= self.blocked_timeout_s - 1e-9:
-                run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
-                self.feedback_message = "blocked: something on the path"
-                return Status.FAILURE
+                return self._blocked("blocked: something on the path")
             wait = min(self.short_wait_s, self.replan_after_s())
             if waited >= wait - 1e-9 and now - self.planned_at >= REPLAN_S - 1e-9:
                 self.command()  # plans round the people seen now
@@ -678,6 +672,12 @@ class Navigate(MotionLeaf):
                 return Status.RUNNING
             return Status.SUCCESS if not self._close_by_ir() else Status.RUNNING
         return Status.RUNNING
+
+    def _blocked(self, why: str) -> Status:
+        """FAILURE after ``blocked_timeout`` held or stopped short, with its reason."""
+        self.run.emit(f"navigate: blocked for {self.blocked_timeout_s:g} s")
+        self.feedback_message = why
+        return Status.FAILURE
 
     def _capped(self, cap: float) -> float:
         """The speed cap, 0 also while it keeps falling to 0 again as soon as the robot sets
@@ -906,7 +906,7 @@ class Navigate(MotionLeaf):
         if self.follower is not None and not self.closing and (dx or dy):
             # the guards get it again only if they judge it now (not a way round offered)
             mine = self.shared is not None and self.shared.points == tuple(self.follower.path)
-            self.follower.path = [(x + dx, y + dy) for x, y in self.follower.path]
+            self.follower.shift(dx, dy)
             if mine:
                 self._share(self.follower.path)
 

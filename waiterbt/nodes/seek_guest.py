@@ -311,7 +311,7 @@ class SeekGuest(MotionLeaf):
         being followed moves with the correction's change, and the guards get it again."""
         dx, dy = localise(self.run)
         if self.follower is not None and (dx or dy):
-            self.follower.path = [(x + dx, y + dy) for x, y in self.follower.path]
+            self.follower.shift(dx, dy)
             self._share(self.follower.path)
 
     def _corridor(self) -> Any:
